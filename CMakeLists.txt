@@ -1,0 +1,70 @@
+cmake_minimum_required(VERSION 3.20)
+project(cleave VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+option(CLEAVE_TESTS "Build the test suite" ON)
+option(CLEAVE_BENCH "Build the Google Benchmark kernels" OFF)
+option(CLEAVE_OPENMP "Use OpenMP threads" ON)
+option(CLEAVE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(CLEAVE_FUZZ "Build libFuzzer harnesses (needs clang)" OFF)
+
+# Every dependency comes from Debian's -dev packages (tools/setup.sh); nothing is downloaded here.
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(fmt REQUIRED)
+find_package(spdlog REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(HDF5 REQUIRED COMPONENTS C)
+if(CLEAVE_OPENMP)
+  find_package(OpenMP)
+endif()
+
+set(CLEAVE_WARNINGS -Wall -Wextra -Wno-unused-parameter)
+if(CLEAVE_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(CMAKE_BUILD_TYPE STREQUAL "Release")
+  # No -ffast-math: results must be reproducible bit for bit and NaN checks must work.
+  add_compile_options(-O3)
+endif()
+
+# The core and every style in one OBJECT library, so each style's static registrar is linked.
+file(GLOB_RECURSE CLEAVE_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/*.cpp ${PROJECT_SOURCE_DIR}/styles/*.cpp)
+list(FILTER CLEAVE_SOURCES EXCLUDE REGEX "/src/app/")
+add_library(cleave_objects OBJECT ${CLEAVE_SOURCES})
+target_include_directories(cleave_objects PUBLIC ${PROJECT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR}/styles)
+target_compile_options(cleave_objects PRIVATE ${CLEAVE_WARNINGS})
+target_compile_definitions(cleave_objects PUBLIC CLEAVE_VERSION="${PROJECT_VERSION}"
+  CLEAVE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+set_target_properties(cleave_objects PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_link_libraries(cleave_objects PUBLIC Eigen3::Eigen fmt::fmt spdlog::spdlog yaml-cpp ${HDF5_C_LIBRARIES})
+target_include_directories(cleave_objects SYSTEM PUBLIC ${HDF5_C_INCLUDE_DIRS})
+if(OpenMP_CXX_FOUND)
+  target_link_libraries(cleave_objects PUBLIC OpenMP::OpenMP_CXX)
+endif()
+
+# libcleave for users who embed the engine (link with --whole-archive to keep the style registrars).
+add_library(cleave_lib STATIC $<TARGET_OBJECTS:cleave_objects>)
+set_target_properties(cleave_lib PROPERTIES OUTPUT_NAME cleave)
+
+add_executable(cleave src/app/main.cpp)
+target_link_libraries(cleave PRIVATE cleave_objects)
+set_target_properties(cleave PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+
+if(CLEAVE_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(CLEAVE_BENCH)
+  add_subdirectory(bench)
+endif()
+if(CLEAVE_FUZZ)
+  add_subdirectory(tests/fuzz)
+endif()

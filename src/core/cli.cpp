@@ -1,0 +1,124 @@
+#include "core/cli.hpp"
+
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+
+#include <fmt/format.h>
+
+#include "core/simulation.hpp"
+#include "input/input.hpp"
+
+namespace cleave {
+
+namespace {
+
+void usage(std::FILE* out) {
+  std::fprintf(out,
+               "cleave %s - bonded-particle simulation of rock fracture\n\n"
+               "Usage: cleave -in DECK [-var NAME VALUE ...] [-log FILE|none] [-screen none] [-echo screen|log|both|none]\n"
+               "       cleave -h\n\n",
+               CLEAVE_VERSION);
+}
+
+template <class Base>
+void list_styles(const char* title) {
+  std::printf("%s styles:\n", title);
+  for (auto& [name, e] : Registry<Base>::entries()) std::printf("  %-16s %s\n", name.c_str(), e.doc.c_str());
+  std::printf("\n");
+}
+
+void help() {
+  usage(stdout);
+  std::printf("Commands:\n");
+  for (auto& [name, e] : command_registry()) std::printf("  %-16s %s\n", name.c_str(), e.doc.c_str());
+  std::printf("  (deck language: variable next jump label if include print log echo clear quit)\n\n");
+  list_styles<Region>("Region");
+  list_styles<ContactStyle>("Contact");
+  list_styles<BondStyle>("Bond");
+  list_styles<Fix>("Fix");
+  list_styles<Compute>("Compute");
+  list_styles<Dump>("Dump");
+}
+
+}  // namespace
+
+int cli_main(const std::vector<std::string>& args) {
+  std::string deck, logfile = "log.cleave";
+  bool screen = true;
+  Input::Echo echo = Input::Echo::None;
+  std::vector<std::pair<std::string, std::vector<std::string>>> vars;
+  for (size_t i = 0; i < args.size(); ++i) {
+    const std::string& a = args[i];
+    auto need = [&](const char* what) -> const std::string& {
+      if (i + 1 >= args.size()) {
+        std::fprintf(stderr, "ERROR: %s needs %s\n", a.c_str(), what);
+        throw 1;
+      }
+      return args[++i];
+    };
+    try {
+      if (a == "-h" || a == "-help" || a == "--help") { help(); return 0; }
+      else if (a == "-in" || a == "-i") deck = need("a deck file");
+      else if (a == "-log" || a == "-l") logfile = need("a file name or none");
+      else if (a == "-screen" || a == "-sc") {
+        std::string s = need("none");
+        if (s != "none") { std::fprintf(stderr, "ERROR: -screen takes only 'none' (screen output to a file: use the log)\n"); return 1; }
+        screen = false;
+      } else if (a == "-echo" || a == "-e") {
+        std::string s = need("screen|log|both|none");
+        if (s == "screen") echo = Input::Echo::Screen;
+        else if (s == "log") echo = Input::Echo::Log;
+        else if (s == "both") echo = Input::Echo::Both;
+        else if (s == "none") echo = Input::Echo::None;
+        else { std::fprintf(stderr, "ERROR: -echo takes screen, log, both or none, not '%s'\n", s.c_str()); return 1; }
+      } else if (a == "-var" || a == "-v") {
+        std::string name = need("a variable name");
+        std::vector<std::string> vals;
+        while (i + 1 < args.size() && args[i + 1].rfind("-", 0) != 0) vals.push_back(args[++i]);
+        if (vals.empty()) { std::fprintf(stderr, "ERROR: -var %s needs at least one value\n", name.c_str()); return 1; }
+        vars.emplace_back(name, vals);
+      } else {
+        std::fprintf(stderr, "ERROR: unknown command-line option '%s' (cleave -h lists them)\n", a.c_str());
+        return 1;
+      }
+    } catch (int) {
+      return 1;
+    }
+  }
+  if (deck.empty()) {
+    usage(stderr);
+    std::fprintf(stderr, "ERROR: no deck given (-in DECK)\n");
+    return 1;
+  }
+  Simulation sim;
+  sim.set_screen(screen);
+  try {
+    Input input(sim);
+    sim.input = &input;
+    input.set_echo(echo);
+    for (auto& [n, v] : vars) input.set_cli_variable(n, v);
+    if (logfile != "none") sim.open_log(logfile, false);
+    sim.message(fmt::format("cleave {} (SI units)", CLEAVE_VERSION));
+    input.run_file(deck);
+    sim.input = nullptr;
+    for (auto& d : sim.dumps) d->close();
+    return 0;
+  } catch (const InputError& e) {
+    std::string msg = e.format();
+    std::fprintf(stderr, "%s\n", msg.c_str());
+    if (sim.log()) { std::fprintf(sim.log(), "%s\n", msg.c_str()); std::fflush(sim.log()); }
+  } catch (const RuntimeError& e) {
+    std::string msg = fmt::format("ERROR: {}", e.what());
+    std::fprintf(stderr, "%s\n", msg.c_str());
+    if (sim.log()) { std::fprintf(sim.log(), "%s\n", msg.c_str()); std::fflush(sim.log()); }
+  } catch (const std::bad_alloc&) {
+    std::fprintf(stderr, "ERROR: out of memory\n");
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "ERROR: internal error: %s\n", e.what());
+  }
+  sim.input = nullptr;
+  return 1;
+}
+
+}  // namespace cleave

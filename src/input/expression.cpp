@@ -1,0 +1,626 @@
+#include "input/expression.hpp"
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+
+#include <fmt/format.h>
+
+#include "core/args.hpp"
+#include "core/units.hpp"
+#include "input/variables.hpp"
+
+namespace cleave {
+
+namespace {
+
+enum class Op : unsigned char {
+  Num, Name, Var, Fix, Compute, Group,
+  Neg, Not,
+  Add, Sub, Mul, Div, Mod, Pow, Lt, Le, Gt, Ge, Eq, Ne, And, Or, Xor,
+  Func
+};
+
+enum class Fn : unsigned char {
+  Sqrt, Exp, Ln, Log, Abs, Sin, Cos, Tan, Asin, Acos, Atan, Atan2, Min, Max, Floor, Ceil, Round, Ternary
+};
+
+struct FnInfo {
+  const char* name;
+  Fn fn;
+  int min_args;
+  int max_args;  // -1: any number
+};
+
+constexpr FnInfo kFunctions[] = {
+    {"sqrt", Fn::Sqrt, 1, 1},   {"exp", Fn::Exp, 1, 1},     {"ln", Fn::Ln, 1, 1},
+    {"log", Fn::Log, 1, 1},     {"abs", Fn::Abs, 1, 1},     {"sin", Fn::Sin, 1, 1},
+    {"cos", Fn::Cos, 1, 1},     {"tan", Fn::Tan, 1, 1},     {"asin", Fn::Asin, 1, 1},
+    {"acos", Fn::Acos, 1, 1},   {"atan", Fn::Atan, 1, 1},   {"atan2", Fn::Atan2, 2, 2},
+    {"min", Fn::Min, 2, -1},    {"max", Fn::Max, 2, -1},    {"floor", Fn::Floor, 1, 1},
+    {"ceil", Fn::Ceil, 1, 1},   {"round", Fn::Round, 1, 1}, {"ternary", Fn::Ternary, 3, 3},
+};
+
+// Group functions take a group ID and (for some) a keyword, not sub-expressions.
+struct GroupFnInfo {
+  const char* name;
+  std::vector<std::string> keywords;  // empty: the function takes only the group
+};
+
+const std::vector<GroupFnInfo>& group_functions() {
+  static const std::vector<GroupFnInfo> fns = {
+      {"count", {}},
+      {"xcm", {"x", "y", "z"}},
+      {"bound", {"xmin", "xmax", "ymin", "ymax", "zmin", "zmax"}},
+  };
+  return fns;
+}
+
+const FnInfo* find_function(std::string_view name) {
+  for (const auto& f : kFunctions)
+    if (name == f.name) return &f;
+  return nullptr;
+}
+
+const GroupFnInfo* find_group_function(std::string_view name) {
+  for (const auto& f : group_functions())
+    if (name == f.name) return &f;
+  return nullptr;
+}
+
+bool is_ident_start(char c) { return std::isalpha(static_cast<unsigned char>(c)) || c == '_'; }
+bool is_ident_char(char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_'; }
+bool is_digit(char c) { return c >= '0' && c <= '9'; }
+
+double truth(bool b) { return b ? 1.0 : 0.0; }
+
+double apply_binary(Op op, double x, double y) {
+  switch (op) {
+    case Op::Add: return x + y;
+    case Op::Sub: return x - y;
+    case Op::Mul: return x * y;
+    case Op::Div: return x / y;  // x/0 is +-inf (or nan for 0/0); callers check finiteness
+    case Op::Mod: return std::fmod(x, y);
+    case Op::Pow: return std::pow(x, y);
+    case Op::Lt: return truth(x < y);
+    case Op::Le: return truth(x <= y);
+    case Op::Gt: return truth(x > y);
+    case Op::Ge: return truth(x >= y);
+    case Op::Eq: return truth(x == y);
+    case Op::Ne: return truth(x != y);
+    case Op::And: return truth(x != 0.0 && y != 0.0);
+    case Op::Or: return truth(x != 0.0 || y != 0.0);
+    case Op::Xor: return truth((x != 0.0) != (y != 0.0));
+    default: return 0.0;
+  }
+}
+
+double apply_function(Fn fn, const std::vector<double>& v) {
+  switch (fn) {
+    case Fn::Sqrt: return std::sqrt(v[0]);
+    case Fn::Exp: return std::exp(v[0]);
+    case Fn::Ln: return std::log(v[0]);
+    case Fn::Log: return std::log10(v[0]);
+    case Fn::Abs: return std::fabs(v[0]);
+    case Fn::Sin: return std::sin(v[0]);
+    case Fn::Cos: return std::cos(v[0]);
+    case Fn::Tan: return std::tan(v[0]);
+    case Fn::Asin: return std::asin(v[0]);
+    case Fn::Acos: return std::acos(v[0]);
+    case Fn::Atan: return std::atan(v[0]);
+    case Fn::Atan2: return std::atan2(v[0], v[1]);
+    case Fn::Min: {
+      double m = v[0];
+      for (double x : v) m = std::fmin(m, x);
+      return m;
+    }
+    case Fn::Max: {
+      double m = v[0];
+      for (double x : v) m = std::fmax(m, x);
+      return m;
+    }
+    case Fn::Floor: return std::floor(v[0]);
+    case Fn::Ceil: return std::ceil(v[0]);
+    case Fn::Round: return std::round(v[0]);
+    case Fn::Ternary: return v[0] != 0.0 ? v[1] : v[2];
+  }
+  return 0.0;
+}
+
+constexpr int kMaxNesting = 200;  // parentheses/unary depth; keeps the recursive parser off the stack limit
+
+}  // namespace
+
+struct Expression::Node {
+  Op op = Op::Num;
+  Fn fn = Fn::Sqrt;
+  double value = 0.0;
+  int a = -1, b = -1;     // operands of unary/binary operators
+  std::vector<int> args;  // function arguments
+  std::string name;       // thermo keyword, variable name, fix/compute ID, or group function name
+  std::string group;      // group functions: group ID and keyword
+  std::string keyword;
+  int index = 0;          // c_ID[i] / f_ID[i]; 0 when there is no [i]
+  int pos = 0;            // where the node starts in the expression text, for error carets
+  int len = 1;
+};
+
+std::optional<double> expression_constant(std::string_view name) {
+  if (name == "PI") return 3.14159265358979323846;
+  if (name == "on" || name == "true" || name == "yes") return 1.0;
+  if (name == "off" || name == "false" || name == "no") return 0.0;
+  return std::nullopt;
+}
+
+std::optional<double> parse_lenient_quantity(std::string_view tok) {
+  for (Quantity q : {Quantity::Length, Quantity::Stress, Quantity::Time})
+    if (auto v = parse_quantity(tok, q)) return v;
+  return std::nullopt;
+}
+
+// Recursive-descent parser; one function per precedence level (see expression.hpp).
+class ExpressionParser {
+ public:
+  using Node = Expression::Node;
+  ExpressionParser(std::string_view text, const SourceLoc* loc, int base_col)
+      : s_(text), base_col_(base_col) {
+    if (loc) loc_ = *loc;
+  }
+
+  Expression run() {
+    skip_ws();
+    if (p_ >= s_.size()) fail(0, 1, "the expression is empty");
+    int root = parse_or();
+    skip_ws();
+    if (p_ < s_.size()) {
+      std::string hint;
+      char c = s_[p_];
+      if (c == '&') hint = " (logical and is '&&')";
+      else if (c == '|') hint = " (logical or is '||')";
+      else if (c == '=') hint = " (comparison is '==')";
+      else if (c == ')') hint = " (unbalanced ')')";
+      fail(p_, token_len(), fmt::format("expected an operator or the end of the expression but found {}{}",
+                                        found(), hint));
+    }
+    Expression e;
+    e.text_ = std::string(s_);
+    e.root_ = root;
+    e.nodes_ = std::make_shared<const std::vector<Node>>(std::move(nodes_));
+    e.loc_ = loc_;
+    e.base_col_ = base_col_;
+    return e;
+  }
+
+ private:
+  std::string_view s_;
+  size_t p_ = 0;
+  std::vector<Node> nodes_;
+  SourceLoc loc_;
+  int base_col_;
+  int depth_ = 0;
+
+  [[noreturn]] void fail(size_t pos, size_t len, const std::string& what) const {
+    int col = base_col_ >= 0 ? base_col_ + static_cast<int>(pos) : -1;
+    throw ExpressionError(loc_, fmt::format("syntax error in expression '{}': {}", s_, what), col,
+                          static_cast<int>(len), static_cast<int>(pos), static_cast<int>(len));
+  }
+
+  void skip_ws() {
+    while (p_ < s_.size() && std::isspace(static_cast<unsigned char>(s_[p_]))) ++p_;
+  }
+
+  size_t token_len() const {
+    if (p_ >= s_.size()) return 1;
+    size_t q = p_;
+    if (is_ident_char(s_[q]) || s_[q] == '.') {
+      while (q < s_.size() && (is_ident_char(s_[q]) || s_[q] == '.')) ++q;
+      return q - p_;
+    }
+    static constexpr std::string_view two[] = {"&&", "||", "|^", "==", "!=", "<=", ">="};
+    for (auto t : two)
+      if (s_.substr(p_, 2) == t) return 2;
+    return 1;
+  }
+
+  std::string found() const {
+    if (p_ >= s_.size()) return "the end of the expression";
+    return fmt::format("'{}'", s_.substr(p_, token_len()));
+  }
+
+  // Consume `tok` if it comes next (after blanks); `not_followed` guards "<" against "<=" etc.
+  bool eat(std::string_view tok, char not_followed = '\0') {
+    skip_ws();
+    if (s_.substr(p_, tok.size()) != tok) return false;
+    if (not_followed && p_ + tok.size() < s_.size() && s_[p_ + tok.size()] == not_followed) return false;
+    p_ += tok.size();
+    return true;
+  }
+
+  int add(Node n) {
+    nodes_.push_back(std::move(n));
+    return static_cast<int>(nodes_.size()) - 1;
+  }
+
+  // Constant folding: an operator whose operands are all numbers becomes a number.
+  int fold(int i) {
+    Node& n = nodes_[i];
+    auto num = [&](int k) { return k >= 0 && nodes_[k].op == Op::Num; };
+    if (n.op == Op::Neg && num(n.a)) {
+      n.value = -nodes_[n.a].value;
+    } else if (n.op == Op::Not && num(n.a)) {
+      n.value = truth(nodes_[n.a].value == 0.0);
+    } else if (n.op == Op::Func) {
+      std::vector<double> v;
+      for (int k : n.args) {
+        if (!num(k)) return i;
+        v.push_back(nodes_[k].value);
+      }
+      n.value = apply_function(n.fn, v);
+    } else if (n.op >= Op::Add && n.op <= Op::Xor && num(n.a) && num(n.b)) {
+      n.value = apply_binary(n.op, nodes_[n.a].value, nodes_[n.b].value);
+    } else {
+      return i;
+    }
+    n.op = Op::Num;
+    // The operand nodes stay in the vector unreferenced; expressions are tiny, so no compaction.
+    return i;
+  }
+
+  int binary(Op op, int a, int b, size_t pos, size_t len) {
+    Node n;
+    n.op = op;
+    n.a = a;
+    n.b = b;
+    n.pos = static_cast<int>(pos);
+    n.len = static_cast<int>(len);
+    return fold(add(std::move(n)));
+  }
+
+  int parse_or() {
+    int l = parse_and();
+    for (;;) {
+      size_t at = (skip_ws(), p_);
+      if (eat("||")) l = binary(Op::Or, l, parse_and(), at, 2);
+      else if (eat("|^")) l = binary(Op::Xor, l, parse_and(), at, 2);
+      else return l;
+    }
+  }
+
+  int parse_and() {
+    int l = parse_eq();
+    for (;;) {
+      size_t at = (skip_ws(), p_);
+      if (eat("&&")) l = binary(Op::And, l, parse_eq(), at, 2);
+      else return l;
+    }
+  }
+
+  int parse_eq() {
+    int l = parse_rel();
+    for (;;) {
+      size_t at = (skip_ws(), p_);
+      if (eat("==")) l = binary(Op::Eq, l, parse_rel(), at, 2);
+      else if (eat("!=")) l = binary(Op::Ne, l, parse_rel(), at, 2);
+      else return l;
+    }
+  }
+
+  int parse_rel() {
+    int l = parse_add();
+    for (;;) {
+      size_t at = (skip_ws(), p_);
+      if (eat("<=")) l = binary(Op::Le, l, parse_add(), at, 2);
+      else if (eat(">=")) l = binary(Op::Ge, l, parse_add(), at, 2);
+      else if (eat("<")) l = binary(Op::Lt, l, parse_add(), at, 1);
+      else if (eat(">")) l = binary(Op::Gt, l, parse_add(), at, 1);
+      else return l;
+    }
+  }
+
+  int parse_add() {
+    int l = parse_mul();
+    for (;;) {
+      size_t at = (skip_ws(), p_);
+      if (eat("+")) l = binary(Op::Add, l, parse_mul(), at, 1);
+      else if (eat("-")) l = binary(Op::Sub, l, parse_mul(), at, 1);
+      else return l;
+    }
+  }
+
+  int parse_mul() {
+    int l = parse_pow();
+    for (;;) {
+      size_t at = (skip_ws(), p_);
+      if (eat("*")) l = binary(Op::Mul, l, parse_pow(), at, 1);
+      else if (eat("/")) l = binary(Op::Div, l, parse_pow(), at, 1);
+      else if (eat("%")) l = binary(Op::Mod, l, parse_pow(), at, 1);
+      else return l;
+    }
+  }
+
+  // Left-associative like every LAMMPS operator: 2^3^2 = 64.
+  int parse_pow() {
+    int l = parse_unary();
+    for (;;) {
+      size_t at = (skip_ws(), p_);
+      if (eat("^")) l = binary(Op::Pow, l, parse_unary(), at, 1);
+      else return l;
+    }
+  }
+
+  // Unary operators bind tighter than ^ (LAMMPS): -2^2 = 4.
+  int parse_unary() {
+    skip_ws();
+    size_t at = p_;
+    if (++depth_ > kMaxNesting) fail(at, 1, "the expression is nested too deeply");
+    int r;
+    if (eat("-")) {
+      Node n;
+      n.op = Op::Neg;
+      n.a = parse_unary();
+      n.pos = static_cast<int>(at);
+      r = fold(add(std::move(n)));
+    } else if (eat("!", '=')) {
+      Node n;
+      n.op = Op::Not;
+      n.a = parse_unary();
+      n.pos = static_cast<int>(at);
+      r = fold(add(std::move(n)));
+    } else if (eat("+")) {
+      r = parse_unary();
+    } else {
+      r = parse_primary();
+    }
+    --depth_;
+    return r;
+  }
+
+  int parse_primary() {
+    skip_ws();
+    size_t start = p_;
+    if (p_ >= s_.size()) fail(p_, 1, "expected a number, name or '(' but found the end of the expression");
+    char c = s_[p_];
+    if (is_digit(c) || (c == '.' && p_ + 1 < s_.size() && is_digit(s_[p_ + 1]))) return parse_number();
+    if (c == '(') {
+      ++p_;
+      int e = parse_or();
+      if (!eat(")"))
+        fail(p_, token_len(), fmt::format("expected ')' to close the '(' at position {} but found {}", start + 1,
+                                          found()));
+      return e;
+    }
+    if (is_ident_start(c)) return parse_name();
+    fail(p_, token_len(), fmt::format("expected a number, name or '(' but found {}", found()));
+  }
+
+  int parse_number() {
+    size_t q = p_;
+    while (q < s_.size() && is_digit(s_[q])) ++q;
+    if (q < s_.size() && s_[q] == '.') {
+      ++q;
+      while (q < s_.size() && is_digit(s_[q])) ++q;
+    }
+    if (q < s_.size() && (s_[q] == 'e' || s_[q] == 'E')) {
+      size_t r = q + 1;
+      if (r < s_.size() && (s_[r] == '+' || s_[r] == '-')) ++r;
+      if (r < s_.size() && is_digit(s_[r])) {
+        while (r < s_.size() && is_digit(s_[r])) ++r;
+        q = r;
+      }
+    }
+    size_t num_end = q;
+    while (q < s_.size() && std::isalpha(static_cast<unsigned char>(s_[q]))) ++q;
+    std::string_view tok = s_.substr(p_, q - p_);
+    std::optional<double> v = q > num_end ? parse_lenient_quantity(tok) : parse_double(tok);
+    if (!v) {
+      if (q > num_end)
+        fail(p_, q - p_, fmt::format("unknown unit '{}' in '{}' (allowed: km cm mm um nm m, GPa MPa kPa Pa, "
+                                     "ms us ns s)", s_.substr(num_end, q - num_end), tok));
+      fail(p_, q - p_, fmt::format("'{}' is not a valid number", tok));
+    }
+    Node n;
+    n.op = Op::Num;
+    n.value = *v;
+    n.pos = static_cast<int>(p_);
+    n.len = static_cast<int>(q - p_);
+    p_ = q;
+    return add(std::move(n));
+  }
+
+  int parse_name() {
+    size_t start = p_;
+    size_t q = p_;
+    while (q < s_.size() && is_ident_char(s_[q])) ++q;
+    std::string name(s_.substr(p_, q - p_));
+    p_ = q;
+    Node n;
+    n.pos = static_cast<int>(start);
+    n.len = static_cast<int>(name.size());
+
+    bool ref = name.size() > 2 && name[1] == '_' && (name[0] == 'v' || name[0] == 'c' || name[0] == 'f');
+    if (ref) {
+      n.op = name[0] == 'v' ? Op::Var : name[0] == 'c' ? Op::Compute : Op::Fix;
+      n.name = name.substr(2);
+      if (p_ < s_.size() && s_[p_] == '[') {
+        if (n.op == Op::Var)
+          fail(start, name.size() + 1, fmt::format("'{}[...]' is not supported: variables have one value", name));
+        size_t close = s_.find(']', p_);
+        if (close == std::string_view::npos) fail(p_, 1, fmt::format("missing ']' after '{}['", name));
+        std::string_view idx = s_.substr(p_ + 1, close - p_ - 1);
+        auto i = parse_int(idx);
+        if (!i || *i < 1 || *i > 1000000)
+          fail(p_ + 1, std::max<size_t>(idx.size(), 1),
+               fmt::format("the index in '{}[{}]' must be a positive integer", name, idx));
+        n.index = static_cast<int>(*i);
+        p_ = close + 1;
+        n.len = static_cast<int>(p_ - start);
+      }
+      return add(std::move(n));
+    }
+
+    size_t after = p_;
+    skip_ws();
+    if (p_ < s_.size() && s_[p_] == '(') return parse_call(std::move(n), name);
+    p_ = after;
+    if (auto c = expression_constant(name)) {
+      n.op = Op::Num;
+      n.value = *c;
+      return add(std::move(n));
+    }
+    n.op = Op::Name;  // a thermo keyword, resolved by the host at evaluation time
+    n.name = name;
+    return add(std::move(n));
+  }
+
+  int parse_call(Node n, const std::string& name) {
+    size_t open = p_;
+    ++p_;  // '('
+    if (const GroupFnInfo* g = find_group_function(name)) return parse_group_call(std::move(n), *g, open);
+    const FnInfo* f = find_function(name);
+    if (!f) {
+      std::vector<std::string> all;
+      for (const auto& k : kFunctions) all.push_back(k.name);
+      for (const auto& k : group_functions()) all.push_back(k.name);
+      fail(n.pos, name.size(), fmt::format("unknown function '{}'{}", name, did_you_mean(name, all)));
+    }
+    n.op = Op::Func;
+    n.fn = f->fn;
+    if (!eat(")")) {
+      for (;;) {
+        n.args.push_back(parse_or());
+        if (eat(",")) continue;
+        if (eat(")")) break;
+        fail(p_, token_len(), fmt::format("expected ',' or ')' in the arguments of {}() but found {}", name, found()));
+      }
+    }
+    int na = static_cast<int>(n.args.size());
+    if (na < f->min_args || (f->max_args >= 0 && na > f->max_args)) {
+      std::string want = f->max_args < 0 ? fmt::format("at least {} arguments", f->min_args)
+                         : f->min_args == 1 ? std::string("1 argument")
+                                            : fmt::format("{} arguments", f->min_args);
+      fail(n.pos, p_ - n.pos, fmt::format("{}() takes {}, got {}", name, want, na));
+    }
+    n.len = static_cast<int>(p_ - n.pos);
+    return fold(add(std::move(n)));
+  }
+
+  // count(group), xcm(group,dim), bound(group,dir): the arguments are IDs and keywords, not formulas.
+  int parse_group_call(Node n, const GroupFnInfo& g, size_t open) {
+    size_t close = s_.find(')', open);
+    if (close == std::string_view::npos) fail(open, 1, fmt::format("missing ')' after '{}('", g.name));
+    std::vector<std::string> parts;
+    std::string_view inner = s_.substr(open + 1, close - open - 1);
+    size_t from = 0;
+    for (;;) {
+      size_t comma = inner.find(',', from);
+      std::string_view part = inner.substr(from, comma == std::string_view::npos ? inner.npos : comma - from);
+      while (!part.empty() && std::isspace(static_cast<unsigned char>(part.front()))) part.remove_prefix(1);
+      while (!part.empty() && std::isspace(static_cast<unsigned char>(part.back()))) part.remove_suffix(1);
+      parts.emplace_back(part);
+      if (comma == std::string_view::npos) break;
+      from = comma + 1;
+    }
+    std::string usage = g.keywords.empty() ? fmt::format("{}(group)", g.name)
+                                           : fmt::format("{}(group,{})", g.name, fmt::join(g.keywords, "|"));
+    size_t want = g.keywords.empty() ? 1 : 2;
+    if (parts.size() != want || parts[0].empty())
+      fail(n.pos, close + 1 - n.pos, fmt::format("{} needs {} (found '{}')", g.name, usage, inner));
+    for (char c : parts[0])
+      if (!is_ident_char(c))
+        fail(open + 1, inner.size(), fmt::format("'{}' is not a group ID in {}", parts[0], usage));
+    n.op = Op::Group;
+    n.name = g.name;
+    n.group = parts[0];
+    if (want == 2) {
+      if (std::find(g.keywords.begin(), g.keywords.end(), parts[1]) == g.keywords.end())
+        fail(open + 1, inner.size(), fmt::format("unknown keyword '{}' in {}", parts[1], usage));
+      n.keyword = parts[1];
+    }
+    p_ = close + 1;
+    n.len = static_cast<int>(p_ - n.pos);
+    return add(std::move(n));
+  }
+};
+
+Expression Expression::parse(std::string_view text, const SourceLoc* loc, int base_col) {
+  return ExpressionParser(text, loc, base_col).run();
+}
+
+bool Expression::is_constant() const { return !nodes_ || (*nodes_)[root_].op == Op::Num; }
+
+std::optional<std::string> Expression::bare_name() const {
+  if (!nodes_ || (*nodes_)[root_].op != Op::Name) return std::nullopt;
+  return (*nodes_)[root_].name;
+}
+
+void Expression::fail(const Node& n, const std::string& msg) const {
+  int col = base_col_ >= 0 ? base_col_ + n.pos : -1;
+  throw ExpressionError(loc_, msg, col, n.len, n.pos, n.len);
+}
+
+double Expression::eval(Variables& vars) const {
+  if (!nodes_) return 0.0;
+  try {
+    return run(root_, vars);
+  } catch (InputError& e) {
+    if (loc_.line > 0) e.set_loc_if_missing(loc_);
+    throw;
+  }
+}
+
+double Expression::run(int i, Variables& vars) const {
+  const Node& n = (*nodes_)[i];
+  InputHost& host = vars.host();
+  switch (n.op) {
+    case Op::Num: return n.value;
+    case Op::Name: {
+      if (auto v = host.thermo_keyword(n.name)) return *v;
+      std::string hint = vars.exists(n.name) ? fmt::format("; did you mean v_{}?", n.name) : "";
+      fail(n, fmt::format("unknown name '{}' in expression '{}'{}", n.name, text_, hint));
+    }
+    case Op::Var: {
+      if (!vars.exists(n.name)) {
+        std::vector<std::string> names;
+        for (const auto& [k, v] : vars.all()) names.push_back(k);
+        fail(n, fmt::format("undefined variable '{}' in expression '{}'{}", n.name, text_,
+                            did_you_mean(n.name, names)));
+      }
+      try {
+        return vars.number(n.name);
+      } catch (InputError& e) {
+        if (base_col_ >= 0) e.set_col_if_missing(base_col_ + n.pos, n.len);
+        throw;
+      }
+    }
+    case Op::Fix:
+    case Op::Compute: {
+      bool fix = n.op == Op::Fix;
+      auto v = fix ? host.fix_value(n.name, n.index) : host.compute_value(n.name, n.index);
+      if (v) return *v;
+      std::string ref = n.index ? fmt::format("{}_{}[{}]", fix ? 'f' : 'c', n.name, n.index)
+                                : fmt::format("{}_{}", fix ? 'f' : 'c', n.name);
+      fail(n, fmt::format("{}: no {} with ID '{}'{} (in expression '{}')", ref, fix ? "fix" : "compute", n.name,
+                          n.index ? fmt::format(" or it has no value {}", n.index) : "", text_));
+    }
+    case Op::Group: {
+      if (auto v = host.group_function(n.name, n.group, n.keyword)) return *v;
+      fail(n, fmt::format("{}(): unknown group '{}' (in expression '{}')", n.name, n.group, text_));
+    }
+    case Op::Neg: return -run(n.a, vars);
+    case Op::Not: return truth(run(n.a, vars) == 0.0);
+    case Op::Func: {
+      std::vector<double> v;
+      v.reserve(n.args.size());
+      for (int k : n.args) v.push_back(run(k, vars));
+      return apply_function(n.fn, v);
+    }
+    default: {
+      // Both sides always evaluated (LAMMPS has no short-circuit), so errors do not depend on values.
+      double x = run(n.a, vars);
+      double y = run(n.b, vars);
+      return apply_binary(n.op, x, y);
+    }
+  }
+}
+
+}  // namespace cleave

@@ -1,0 +1,45 @@
+// Deck variables (LAMMPS styles equal, index, loop, string) and the expression evaluator.
+#pragma once
+#include <map>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "input/host.hpp"
+
+namespace cleave {
+
+struct Variable {
+  enum class Style { Equal, Index, Loop, String, Internal };
+  Style style = Style::String;
+  std::vector<std::string> values;  // index/loop values (loop: "1".."N" generated), string/equal: one entry
+  size_t which = 0;                 // current position for index/loop
+  bool from_cli = false;
+};
+
+class Variables {
+ public:
+  explicit Variables(InputHost& host) : host_(host) {}
+  // Define from a `variable NAME STYLE args...` command (args after STYLE). Throws InputError via cmd.
+  void define(const Command& cmd);
+  void define_cli(const std::string& name, const std::vector<std::string>& values);
+  void set_internal(const std::string& name, double v);
+  bool exists(std::string_view name) const;
+  // Current text value: equal-style variables are evaluated now and formatted with %.15g.
+  std::optional<std::string> text(std::string_view name);
+  // Numeric value: equal-style evaluated, others parsed (throws InputError if not a number).
+  double number(std::string_view name);
+  // `next NAME...`: advance; returns true when exhausted (the variable is then deleted, LAMMPS rule).
+  bool next(const std::string& name);
+  void erase(const std::string& name) { vars_.erase(name); }
+  double evaluate(std::string_view expr);  // equal-style expression; throws InputError on bad syntax
+  const std::map<std::string, Variable, std::less<>>& all() const { return vars_; }
+
+ private:
+  InputHost& host_;
+  std::map<std::string, Variable, std::less<>> vars_;
+  int depth_ = 0;  // recursion guard for v_a referring to v_a
+};
+
+}  // namespace cleave

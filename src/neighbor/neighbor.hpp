@@ -1,0 +1,42 @@
+// Half neighbour list (CSR) from cell binning with a Verlet skin. Pairs (i, j > i by index order
+// of the stencil) are kept while ri + rj + skin covers their distance; the list is rebuilt when any
+// particle has moved more than skin/2. Contact history lives beside the pairs and is carried over
+// rebuilds by tag pair, so sorting particles never loses a contact's memory.
+#pragma once
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+namespace cleave {
+
+class Simulation;
+
+class NeighborList {
+ public:
+  double skin = -1;          // <0: chosen at first build as 0.2 * smallest radius
+  int sort_every = 20;       // spatial sort every N builds (0: never)
+  int hsize = 0;             // history doubles per pair
+
+  std::vector<int> first;    // size n+1: pairs of i are [first[i], first[i+1])
+  std::vector<int> nbr;      // partner index j
+  std::vector<double> hist;  // hsize per pair
+  std::vector<char> touch;   // pair had a contact at the last force computation
+
+  int64_t nbuilds = 0;
+  size_t npairs() const { return nbr.size(); }
+  bool needs_build(const Simulation& sim) const;
+  void build(Simulation& sim);
+  void invalidate() { valid_ = false; }
+  // Contact history of a pair carried over rebuilds needs the tags as they were at the last build.
+  const std::vector<int64_t>& row_tags() const { return old_tags_; }
+  void clear();
+
+ private:
+  void spatial_sort(Simulation& sim, double cell);
+  bool valid_ = false;
+  std::vector<double> xh_, yh_, zh_;  // positions at the last build
+  std::vector<int> cell_head_, cell_next_;
+  std::vector<int64_t> old_tags_, old_jtags_;  // tags of the rows and partners at the last build
+};
+
+}  // namespace cleave

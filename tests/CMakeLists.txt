@@ -1,0 +1,25 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# One GoogleTest binary for all unit and physics tests; each helper area adds files under tests/<area>/.
+file(GLOB_RECURSE CLEAVE_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/*.cpp)
+add_executable(cleave_tests ${CLEAVE_TEST_SOURCES})
+target_link_libraries(cleave_tests PRIVATE cleave_objects GTest::gtest GTest::gtest_main)
+target_compile_definitions(cleave_tests PRIVATE CLEAVE_TEST_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
+  CLEAVE_BINARY="$<TARGET_FILE:cleave>")
+add_dependencies(cleave_tests cleave)
+gtest_discover_tests(cleave_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600
+  ENVIRONMENT "CLEAVE_BINARY=$<TARGET_FILE:cleave>")
+
+# Deck tests: every file in tests/bad_decks/*.in must fail with the error written in its first line.
+add_test(NAME bad_decks COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/run_bad_decks.py
+  $<TARGET_FILE:cleave> ${CMAKE_CURRENT_SOURCE_DIR}/bad_decks)
+set_tests_properties(bad_decks PROPERTIES TIMEOUT 600)
+
+# Deck tests of the examples at small size, and the tools (python) tests.
+file(GLOB CLEAVE_DECK_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/decks/test_*.py)
+foreach(t ${CLEAVE_DECK_TESTS})
+  get_filename_component(n ${t} NAME_WE)
+  add_test(NAME deck_${n} COMMAND /usr/bin/python3 ${t} $<TARGET_FILE:cleave>)
+  set_tests_properties(deck_${n} PROPERTIES TIMEOUT 900 WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+endforeach()
