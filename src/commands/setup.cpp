@@ -172,8 +172,16 @@ void cmd_processors(Simulation& sim, const Command& c) {
   sim.nthreads = static_cast<int>(n);
 }
 
+// error "TEXT": stop the deck with `ERROR: file:line: TEXT` (for decks that check their own variables).
+void cmd_error(Simulation&, const Command& c) {
+  std::string text;
+  for (auto& t : c.args) text += (text.empty() ? "" : " ") + t.text;
+  throw InputError(c.loc, text.empty() ? "error command" : text);
+}
+
 }  // namespace
 
+CLEAVE_COMMAND("error", cmd_error, "error TEXT  (stop the deck with ERROR: file:line: TEXT)")
 CLEAVE_COMMAND("units", cmd_units, "units si")
 CLEAVE_COMMAND("dimension", cmd_dimension, "dimension 2|3")
 CLEAVE_COMMAND("thickness", cmd_thickness, "thickness T  (2D disk thickness, default 1 m)")

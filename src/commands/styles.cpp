@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include "core/simulation.hpp"
 #include "output/thermo.hpp"
@@ -24,18 +25,51 @@ void cmd_contact_style(Simulation& sim, const Command& c) {
   StyleArgs sa{sim, c, a, "", "", ""};
   sim.contact = Registry<ContactStyle>::create(sa, 0);
   a.expect_end();
-  sim.neighbor.hsize = sim.contact->history_size();
-  sim.neighbor.invalidate();
-  sim.neighbor.hist.clear();
+  const int hs = sim.contact->history_size();
+  auto& nl = sim.neighbor;
+  auto& rp = sim.restart_pending;
+  if (rp.contact_hsize >= 0) {
+    // Declared again after read_restart: the restored list and its contact history belong to this
+    // style when the history layout is the same (a changed gap only needs a rebuild, which carries
+    // the history over by tag pair).
+    const int saved = rp.contact_hsize;
+    bool same = saved == hs;
+    bool same_gap = rp.contact_gap == sim.contact->interaction_gap();
+    rp.contact_hsize = -1;
+    if (same) {
+      if (!same_gap) nl.invalidate();
+      return;
+    }
+    sim.message(fmt::format("WARNING: contact_style: the restart file's contact history has {} values per pair, "
+                            "this style {}: the history is dropped", saved, hs));
+  }
+  nl.hsize = hs;
+  nl.invalidate();
+  // Drop the history (sized for the new layout, so a rebuild never reads past it).
+  nl.hist.assign(nl.nbr.size() * static_cast<size_t>(hs), 0.0);
+  nl.touch.assign(nl.nbr.size(), 0);
 }
 
 void cmd_bond_style(Simulation& sim, const Command& c) {
   Args a(c, 1);
   if (c.args.empty()) c.fail("missing bond style name");
-  if (sim.bonds.size() > 0) c.fail("bond_style must come before create_bonds (bonds exist already)");
+  // After read_restart the bonds exist: the bond style declared again takes over their saved state.
+  const bool from_restart = sim.restart_pending.bonds && sim.bonds.size() > 0;
+  if (sim.bonds.size() > 0 && !from_restart) c.fail("bond_style must come before create_bonds (bonds exist already)");
   StyleArgs sa{sim, c, a, "", "", ""};
-  sim.bond_style = Registry<BondStyle>::create(sa, 0);
+  auto style = Registry<BondStyle>::create(sa, 0);
   a.expect_end();
+  if (from_restart) {
+    const auto& saved = sim.restart_pending.bond_state_names;
+    if (style->state_size() != sim.bonds.nstate || (!saved.empty() && style->state_names() != saved))
+      c.fail(fmt::format("the restart file's bonds carry {} state values each{}, bond style '{}' keeps {}{}: "
+                         "declare the bond style the restart file was written with",
+                         sim.bonds.nstate, saved.empty() ? "" : fmt::format(" ({})", fmt::join(saved, " ")),
+                         c.args[0].text, style->state_size(),
+                         fmt::format(" ({})", fmt::join(style->state_names(), " "))));
+    sim.restart_pending.bonds = false;
+  }
+  sim.bond_style = std::move(style);
   sim.bonds.nstate = sim.bond_style->state_size();
 }
 
@@ -89,6 +123,18 @@ void cmd_fix(Simulation& sim, const Command& c) {
   auto f = Registry<Fix>::create(sa, 2);
   a.expect_end();
   f->style = sa.style;
+  // After read_restart a fix declared with a saved ID picks up its state (LAMMPS).
+  auto& pend = sim.restart_pending.fixes;
+  if (auto it = pend.find(id); it != pend.end()) {
+    if (it->second.style == f->style) {
+      f->unpack_restart(it->second.buf);
+      sim.message(fmt::format("fix {}: state restored from the restart file", id));
+    } else {
+      sim.message(fmt::format("WARNING: fix {}: the restart file holds the state of a fix {} with this ID, "
+                              "not of a fix {}: not restored", id, it->second.style, f->style));
+    }
+    pend.erase(it);
+  }
   for (auto& old : sim.fixes)
     if (old->id == id) {  // LAMMPS: same ID replaces the fix
       old = std::move(f);

@@ -103,7 +103,7 @@ int cli_main(const std::vector<std::string>& args) {
     input.run_file(deck);
     sim.input = nullptr;
     for (auto& d : sim.dumps) d->close();
-    return 0;
+    return input.quit_status().value_or(0);
   } catch (const InputError& e) {
     std::string msg = e.format();
     std::fprintf(stderr, "%s\n", msg.c_str());

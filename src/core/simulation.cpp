@@ -81,7 +81,9 @@ void Simulation::reset_state() {
   thermo = std::make_unique<Thermo>();
   energy = Energy{};
   step = 0; time = 0; dt = 0; dt_safety = -1;
+  skip_runs = false;
   restart_every = 0; restart_file.clear();
+  restart_pending = RestartPending{};
 }
 
 void Simulation::clear() { reset_state(); }

@@ -48,6 +48,21 @@ class Groups {
   std::vector<std::string> names_;
 };
 
+// What read_restart keeps for the styles the deck declares again after it (as in LAMMPS, a restart
+// file holds no styles): a fix declared with a saved ID gets its Fix::pack_restart buffer, the bond
+// style takes over the saved bonds, the contact style the restored neighbour list and its history.
+struct RestartPending {
+  struct FixState {
+    std::string style;          // the fix style that wrote the buffer
+    std::vector<double> buf;    // Fix::pack_restart
+  };
+  std::map<std::string, FixState> fixes;        // by fix ID
+  bool bonds = false;                           // bonds were read: bond_style may be declared although bonds exist
+  std::vector<std::string> bond_state_names;    // BondStyle::state_names of the style that wrote them ({} unknown)
+  int contact_hsize = -1;                       // >= 0: list and history restored for this many history doubles
+  double contact_gap = 0;                       //   and this interaction gap
+};
+
 class Simulation : public InputHost {
  public:
   Simulation();
@@ -62,6 +77,7 @@ class Simulation : public InputHost {
   void clear() override;
   void message(const std::string& text, bool to_log = true) override;
   void open_log(const std::string& path, bool append) override;
+  void log_message(const std::string& text) override { log_only(text); }
 
   // Output streams: screen (stdout unless -screen none) and log.cleave.
   void set_screen(bool on) { screen_ = on; }
@@ -75,6 +91,7 @@ class Simulation : public InputHost {
   void compute_forces();
   void setup_run();
   void request_halt(const std::string& why) { halt_ = true; halt_reason_ = why; }
+  bool skip_runs = false;    // set by `fix halt ... error soft`: later run commands are skipped (LAMMPS)
   bool interrupted() const;
 
   // Bond failure: marks bond k broken in the given mode, records the crack, releases energy.
@@ -114,6 +131,7 @@ class Simulation : public InputHost {
   double cpu_start = 0;      // wall clock at run start
   int64_t restart_every = 0;
   std::string restart_file;
+  RestartPending restart_pending;   // set by read_restart, taken by cmd_fix / cmd_bond_style / cmd_contact_style
   bool progress = true;      // progress line on screen for long runs
   bool check_numerics = true;
   double energy_check_tol = -1;  // >0: warn when the energy balance drifts by more than this fraction

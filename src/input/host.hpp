@@ -27,6 +27,9 @@ class InputHost {
   virtual void clear() = 0;
   // Text for screen and log ("print", echo). `to_log` false means screen only.
   virtual void message(const std::string& text, bool to_log = true) = 0;
+  // Text for the log file only (`echo log`). Not pure, so existing hosts keep compiling; the
+  // default also shows it on screen, so a real host should override it.
+  virtual void log_message(const std::string& text) { message(text, true); }
   // "log FILE [append]" / "log none".
   virtual void open_log(const std::string& path, bool append) = 0;
 };

@@ -1,11 +1,13 @@
 // Deck variables (LAMMPS styles equal, index, loop, string) and the expression evaluator.
 #pragma once
 #include <map>
+#include <memory>
 #include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
 
+#include "input/expression.hpp"
 #include "input/host.hpp"
 
 namespace cleave {
@@ -16,16 +18,24 @@ struct Variable {
   std::vector<std::string> values;  // index/loop values (loop: "1".."N" generated), string/equal: one entry
   size_t which = 0;                 // current position for index/loop
   bool from_cli = false;
+  double internal = 0.0;                    // Internal style: the value
+  std::shared_ptr<const Expression> expr;   // Equal style: values[0] compiled once
 };
+
+const char* style_name(Variable::Style s);
 
 class Variables {
  public:
   explicit Variables(InputHost& host) : host_(host) {}
   // Define from a `variable NAME STYLE args...` command (args after STYLE). Throws InputError via cmd.
+  // LAMMPS rules: an existing index/loop variable is left alone (so -var wins); equal, string and
+  // internal are replaced; redefining with a different style is an error. The caller (Input)
+  // substitutes $ in a string-style value first, as LAMMPS does even when it is quoted.
   void define(const Command& cmd);
   void define_cli(const std::string& name, const std::vector<std::string>& values);
   void set_internal(const std::string& name, double v);
   bool exists(std::string_view name) const;
+  const Variable* find(std::string_view name) const;  // nullptr if undefined
   // Current text value: equal-style variables are evaluated now and formatted with %.15g.
   std::optional<std::string> text(std::string_view name);
   // Numeric value: equal-style evaluated, others parsed (throws InputError if not a number).
@@ -35,11 +45,14 @@ class Variables {
   void erase(const std::string& name) { vars_.erase(name); }
   double evaluate(std::string_view expr);  // equal-style expression; throws InputError on bad syntax
   const std::map<std::string, Variable, std::less<>>& all() const { return vars_; }
+  std::vector<std::string> names() const;
+  InputHost& host() { return host_; }
 
  private:
   InputHost& host_;
   std::map<std::string, Variable, std::less<>> vars_;
-  int depth_ = 0;  // recursion guard for v_a referring to v_a
+  int depth_ = 0;                       // recursion guard for v_a referring to v_a
+  std::vector<std::string> evaluating_; // equal-style variables being evaluated, for the cycle message
 };
 
 }  // namespace cleave

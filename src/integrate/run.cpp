@@ -109,6 +109,10 @@ void Simulation::end_of_step_output(bool last) {
 
 void Simulation::run(int64_t nsteps, bool pre) {
   if (nsteps < 0) throw InputError("run: number of steps must not be negative");
+  if (skip_runs) {
+    message(fmt::format("run {} skipped: an earlier run was stopped by fix halt with `error soft`", nsteps));
+    return;
+  }
   auto old_int = std::signal(SIGINT, on_signal);
   auto old_term = std::signal(SIGTERM, on_signal);
   g_signal = 0;

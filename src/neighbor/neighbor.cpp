@@ -14,6 +14,45 @@ void NeighborList::clear() {
   *this = NeighborList{};
 }
 
+NeighborList::Saved NeighborList::save() const {
+  Saved s;
+  s.valid = valid_;
+  s.row_tags = old_tags_;
+  s.first = first;
+  s.partner_tags = old_jtags_;
+  s.hist = hist;
+  s.touch = touch;
+  s.xh = xh_; s.yh = yh_; s.zh = zh_;
+  return s;
+}
+
+void NeighborList::restore(const Simulation& sim, Saved s) {
+  const auto& p = sim.particles;
+  size_t rows = s.first.empty() ? 0 : s.first.size() - 1;
+  size_t npair = s.first.empty() ? 0 : static_cast<size_t>(s.first.back());
+  bool ok = s.row_tags.size() >= rows && s.partner_tags.size() == npair && s.touch.size() == npair &&
+            s.hist.size() == npair * static_cast<size_t>(hsize);
+  for (size_t i = 0; ok && i < rows; ++i) ok = s.first[i] <= s.first[i + 1];
+  std::vector<int> j(npair, -1);
+  if (ok && s.valid) {
+    // A current list: rows are the particles in index order, partners exist.
+    ok = rows == p.size() && s.xh.size() == p.size() && s.yh.size() == p.size() && s.zh.size() == p.size();
+    for (size_t i = 0; ok && i < rows; ++i) ok = s.row_tags[i] == p.tag[i];
+    for (size_t q = 0; ok && q < npair; ++q) ok = (j[q] = p.index_of(s.partner_tags[q])) >= 0;
+  } else if (ok) {
+    for (size_t q = 0; q < npair; ++q) j[q] = p.index_of(s.partner_tags[q]);
+  }
+  if (!ok) throw RuntimeError("the saved neighbour list does not match the particles");
+  first = std::move(s.first);
+  nbr = std::move(j);
+  hist = std::move(s.hist);
+  touch = std::move(s.touch);
+  old_tags_ = std::move(s.row_tags);
+  old_jtags_ = std::move(s.partner_tags);
+  xh_ = std::move(s.xh); yh_ = std::move(s.yh); zh_ = std::move(s.zh);
+  valid_ = s.valid;
+}
+
 bool NeighborList::needs_build(const Simulation& sim) const {
   const auto& p = sim.particles;
   if (!valid_ || xh_.size() != p.size()) return true;

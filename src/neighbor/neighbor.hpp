@@ -31,6 +31,23 @@ class NeighborList {
   const std::vector<int64_t>& row_tags() const { return old_tags_; }
   void clear();
 
+  // Restart files (src/output/restart.cpp): the list exactly as built, keyed by tags, with the
+  // positions of the last build, so a restarted run rebuilds at the same steps, sums the forces in
+  // the same order and keeps every contact's history.
+  struct Saved {
+    bool valid = false;
+    std::vector<int64_t> row_tags;      // tag of each row at the last build
+    std::vector<int> first;             // CSR offsets (rows + 1, or empty)
+    std::vector<int64_t> partner_tags;  // tag of each pair's partner
+    std::vector<double> hist;
+    std::vector<char> touch;
+    std::vector<double> xh, yh, zh;     // positions at the last build
+  };
+  Saved save() const;
+  // Installs a saved list; the particles must be in the order they had when it was saved.
+  // Throws RuntimeError when the saved list does not fit the particles.
+  void restore(const Simulation& sim, Saved s);
+
  private:
   void spatial_sort(Simulation& sim, double cell);
   bool valid_ = false;

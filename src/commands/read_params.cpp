@@ -1,0 +1,67 @@
+// read_params FILE: material parameter sets (potentials/*.yaml) become deck variables.
+// Every scalar leaf of the YAML map `params:` (nested maps joined with '_') is defined as an index-style
+// variable, so a value given on the command line (-var NAME VALUE) or defined earlier in the deck wins
+// — which is how calibration runs override single parameters without editing the file.
+#include <filesystem>
+
+#include <fmt/format.h>
+#include <yaml-cpp/yaml.h>
+
+#include "core/simulation.hpp"
+#include "input/input.hpp"
+
+namespace cleave {
+namespace {
+
+void define_leaves(Simulation& sim, const Command& c, const YAML::Node& node, const std::string& prefix, int& defined,
+                   int& kept) {
+  for (auto it = node.begin(); it != node.end(); ++it) {
+    std::string key = it->first.as<std::string>();
+    std::string name = prefix.empty() ? key : prefix + "_" + key;
+    const YAML::Node& v = it->second;
+    if (v.IsMap()) {
+      define_leaves(sim, c, v, name, defined, kept);
+      continue;
+    }
+    if (!v.IsScalar()) c.fail(fmt::format("parameter '{}' must be a number or a word, not a list", name));
+    auto& vars = sim.input->variables();
+    if (vars.exists(name)) {
+      ++kept;
+      continue;
+    }
+    Command def{"variable", {Token{name}, Token{"index"}, Token{v.as<std::string>()}}, c.loc};
+    vars.define(def);
+    ++defined;
+  }
+}
+
+void cmd_read_params(Simulation& sim, const Command& c) {
+  Args a(c);
+  std::string file = a.word("parameter file");
+  a.expect_end();
+  if (!sim.input) c.fail("variables are not available");
+  // Relative names are tried as given, then under the project's potentials/ folder.
+  std::string path = file;
+  if (!std::filesystem::exists(path)) {
+    std::string alt = std::string(CLEAVE_SOURCE_DIR) + "/potentials/" + file;
+    if (std::filesystem::exists(alt)) path = alt;
+    else c.fail_at(0, fmt::format("cannot open parameter file '{}': No such file or directory", file));
+  }
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(path);
+  } catch (const YAML::Exception& e) {
+    c.fail_at(0, fmt::format("'{}' is not valid YAML: {}", file, e.what()));
+  }
+  if (!root.IsMap() || !root["params"] || !root["params"].IsMap())
+    c.fail_at(0, fmt::format("'{}' has no `params:` map", file));
+  int defined = 0, kept = 0;
+  define_leaves(sim, c, root["params"], "", defined, kept);
+  sim.message(fmt::format("read_params {}: {} parameters defined, {} already set (kept)", file, defined, kept));
+}
+
+}  // namespace
+
+CLEAVE_COMMAND("read_params", cmd_read_params, "read_params FILE  (YAML params: map -> index variables)")
+
+}  // namespace cleave

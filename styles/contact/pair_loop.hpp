@@ -1,0 +1,181 @@
+// The contact pair loop, written once as a template around a small force-law kernel (HOOMD's
+// evaluator pattern): the kernel gives the normal law of one overlapping pair; the loop does the
+// geometry, the incremental tangential spring with Coulomb slip, the dashpot, torques and the
+// energy bookkeeping. One virtual call per step (ContactStyle::compute), none per contact, no
+// allocation; particle data read straight from the SoA arrays.
+//
+// Conventions (the neighbour list is a half list oriented tag[i] < tag[j], history by tag pair):
+//   n      = (xj - xi) / |xj - xi|, overlap delta = ri + rj - |xj - xi|
+//   u      = velocity of j's contact point relative to i's = (vj - vi) - (ri wi + rj wj) x n
+//   ut     = u - (u.n) n                      relative tangential velocity (LAMMPS's vtr, sign flipped)
+//   hist   = [Fs(3), fd_prev]: Fs is the shear force ON j (on i: -Fs), PFC/LAMMPS incremental form
+//            Fs <- rotate(Fs) - ks ut dt, |Fs| <= mu Fn; fd_prev is the dashpot force of the
+//            previous step (present only when the style has a dashpot, history_size() == 4)
+//   force on j = (Fn + fd) n + Fs, on i the opposite; torque on i = -ri n x Fs, on j = -rj n x Fs.
+// The Coulomb limit uses the elastic normal force (PFC; the dashpot does not raise it). The dashpot
+// may pull at the end of a collision (PFC linear model, dashpot mode 0, and LAMMPS), so the
+// restitution of the spring-dashpot is exactly exp(-pi beta / sqrt(1 - beta^2)).
+//
+// Energy (PFC energy tracking, so that `ebalance` closes): over a step the particles move from
+// x_n to x_n+1 and velocity Verlet changes their kinetic energy by exactly the trapezoid work
+// 0.5 (F_n + F_n+1) . (x_n+1 - x_n) (plus a bounded term that telescopes). Hence
+//   slip    += -0.5 (Fs_old + Fs_new) . (ut dt) - (0.5 |Fs_new|^2 - 0.5 |Fs_old|^2) / ks  (slipping steps)
+//   damping += -0.5 (fd_prev + fd_now) (vn dt)
+// and, when sim.energy.tally, contact_strain += strain_n + 0.5 |Fs|^2 / ks.
+// At the force computation of the run set-up no time has passed: forces are evaluated but the
+// shear spring is not incremented and nothing is dissipated (LAMMPS's `history_update = 0` at setup).
+#pragma once
+#include <cmath>
+
+#include <fmt/format.h>
+
+#include "core/simulation.hpp"
+
+namespace cleave::contact {
+
+// What a kernel returns for one overlapping pair.
+struct NormalLaw {
+  double fn;      // elastic normal force (>= 0, repulsive)
+  double ks;      // tangential stiffness (N/m)
+  double cn;      // normal dashpot coefficient (N s/m), 0 for none
+  double strain;  // elastic energy stored in the normal spring
+};
+
+// True during the force computation of Simulation::setup_run (no step has been taken yet).
+inline bool setup_call(const Simulation& sim) { return sim.step == sim.run_start; }
+
+// Kernel requirements: `NormalLaw operator()(ri, rj, mi, mj, delta) const` and a member `mu`.
+template <bool D2, class Kernel>
+void pair_loop(Simulation& sim, const Kernel& law) {
+  auto& p = sim.particles;
+  auto& nl = sim.neighbor;
+  const Domain& dom = sim.domain;
+  const int hs = nl.hsize;
+  const bool has_fd = hs >= 4;
+  const bool update = !setup_call(sim);
+  const bool tally = sim.energy.tally;
+  const double dt = sim.dt;
+  const double mu = law.mu;
+  const size_t n = p.size();
+  if (nl.first.size() != n + 1) return;  // no list yet (nothing to do before the first build)
+
+  const double *X = p.x.data(), *Y = p.y.data(), *Z = p.z.data();
+  const double *VX = p.vx.data(), *VY = p.vy.data(), *VZ = p.vz.data();
+  const double *WX = p.wx.data(), *WY = p.wy.data(), *WZ = p.wz.data();
+  const double *R = p.radius.data(), *M = p.mass.data();
+  double *FX = p.fx.data(), *FY = p.fy.data(), *FZ = p.fz.data();
+  double *TX = p.tx.data(), *TY = p.ty.data(), *TZ = p.tz.data();
+  const int* first = nl.first.data();
+  const int* nbr = nl.nbr.data();
+  double* hist = nl.hist.data();
+  char* touch = nl.touch.data();
+
+  double e_slip = 0, e_damp = 0, e_strain = 0;
+  for (size_t i = 0; i < n; ++i) {
+    const double xi = X[i], yi = Y[i], zi = D2 ? 0.0 : Z[i], ri = R[i];
+    for (int q = first[i]; q < first[i + 1]; ++q) {
+      const int j = nbr[q];
+      const double dx = dom.min_image(0, X[j] - xi), dy = dom.min_image(1, Y[j] - yi),
+                   dz = D2 ? 0.0 : dom.min_image(2, Z[j] - zi);
+      const double rj = R[j], rsum = ri + rj;
+      const double d2 = dx * dx + dy * dy + dz * dz;
+      double* h = hist + static_cast<size_t>(q) * hs;
+      if (d2 >= rsum * rsum) {
+        if (touch[q]) {
+          touch[q] = 0;
+          for (int k = 0; k < hs; ++k) h[k] = 0.0;
+        }
+        continue;
+      }
+      if (d2 == 0.0)
+        throw RuntimeError(fmt::format("step {}: particles {} and {} are at the same position; the contact "
+                                       "normal is undefined", sim.step, p.tag[i], p.tag[j]));
+      const double d = std::sqrt(d2), inv = 1.0 / d;
+      const double nx = dx * inv, ny = dy * inv, nz = dz * inv;
+      const double delta = rsum - d;
+      const NormalLaw L = law(ri, rj, M[i], M[j], delta);
+
+      if (!touch[q]) {  // a new contact starts with an unloaded shear spring
+        for (int k = 0; k < hs; ++k) h[k] = 0.0;
+        touch[q] = 1;
+      }
+      // Relative velocity of j's contact point with respect to i's.
+      const double Wx = D2 ? 0.0 : ri * WX[i] + rj * WX[j], Wy = D2 ? 0.0 : ri * WY[i] + rj * WY[j],
+                   Wz = ri * WZ[i] + rj * WZ[j];
+      const double vrx = VX[j] - VX[i], vry = VY[j] - VY[i], vrz = D2 ? 0.0 : VZ[j] - VZ[i];
+      const double vn = vrx * nx + vry * ny + vrz * nz;
+      // W x n
+      const double cx = Wy * nz - Wz * ny, cy = Wz * nx - Wx * nz, cz = D2 ? 0.0 : Wx * ny - Wy * nx;
+      const double ux = vrx - cx, uy = vry - cy, uz = vrz - cz;
+      const double un = ux * nx + uy * ny + uz * nz;
+      const double utx = ux - un * nx, uty = uy - un * ny, utz = D2 ? 0.0 : uz - un * nz;
+
+      // Dashpot.
+      double fd = 0.0;
+      if (has_fd) {
+        fd = -L.cn * vn;
+        if (update) e_damp += -0.5 * (h[3] + fd) * vn * dt;
+        h[3] = fd;
+      }
+
+      // Shear spring: rotate the stored force onto the current tangent plane (keeping its size),
+      // add the increment, cap by Coulomb.
+      double sx = h[0], sy = h[1], sz = D2 ? 0.0 : h[2];
+      const double s2 = sx * sx + sy * sy + sz * sz;
+      if (s2 > 0.0) {
+        const double sn = sx * nx + sy * ny + sz * nz;
+        sx -= sn * nx; sy -= sn * ny; sz -= sn * nz;
+        const double p2 = sx * sx + sy * sy + sz * sz;
+        if (p2 > 0.0) {
+          const double scale = std::sqrt(s2 / p2);
+          sx *= scale; sy *= scale; sz *= scale;
+        }
+      }
+      const double ks = L.ks;
+      if (update) {
+        const double ox = sx, oy = sy, oz = sz, o2 = sx * sx + sy * sy + sz * sz;
+        sx -= ks * utx * dt; sy -= ks * uty * dt; sz -= ks * utz * dt;
+        const double fmax = mu * L.fn;
+        const double f2 = sx * sx + sy * sy + sz * sz;
+        if (f2 > fmax * fmax) {
+          const double scale = fmax > 0.0 ? fmax / std::sqrt(f2) : 0.0;
+          sx *= scale; sy *= scale; sz *= scale;
+          const double w = -0.5 * ((ox + sx) * utx + (oy + sy) * uty + (oz + sz) * utz) * dt;
+          const double n2 = sx * sx + sy * sy + sz * sz;
+          e_slip += w - (ks > 0.0 ? 0.5 * (n2 - o2) / ks : 0.0);
+        }
+      }
+      h[0] = sx; h[1] = sy;
+      if (!D2) h[2] = sz;
+
+      // Forces and torques.
+      const double fnt = L.fn + fd;
+      const double Fx = fnt * nx + sx, Fy = fnt * ny + sy;
+      [[maybe_unused]] const double Fz = fnt * nz + sz;
+      FX[i] -= Fx; FY[i] -= Fy;
+      FX[j] += Fx; FY[j] += Fy;
+      // n x Fs
+      const double mz = nx * sy - ny * sx;
+      TZ[i] -= ri * mz; TZ[j] -= rj * mz;
+      if constexpr (!D2) {
+        FZ[i] -= Fz; FZ[j] += Fz;
+        const double mx = ny * sz - nz * sy, my = nz * sx - nx * sz;
+        TX[i] -= ri * mx; TY[i] -= ri * my;
+        TX[j] -= rj * mx; TY[j] -= rj * my;
+      }
+      if (tally) e_strain += L.strain + (ks > 0.0 ? 0.5 * (sx * sx + sy * sy + sz * sz) / ks : 0.0);
+    }
+  }
+  sim.energy.slip += e_slip;
+  sim.energy.damping += e_damp;
+  if (tally) sim.energy.contact_strain += e_strain;
+}
+
+// Dispatches on the dimension.
+template <class Kernel>
+void run_pair_loop(Simulation& sim, const Kernel& law) {
+  if (sim.domain.dimension == 2) pair_loop<true>(sim, law);
+  else pair_loop<false>(sim, law);
+}
+
+}  // namespace cleave::contact
