@@ -39,6 +39,8 @@ void cmd_thickness(Simulation& sim, const Command& c) {
 
 void cmd_boundary(Simulation& sim, const Command& c) {
   Args a(c);
+  if (c.args.size() != 3)
+    c.fail(fmt::format("needs 3 values, one each for x, y and z (p periodic, f fixed), got {}", c.args.size()));
   for (int d = 0; d < 3; ++d) {
     std::string b = a.choice("boundary", {"p", "f", "s", "m", "fs", "fm"});
     sim.domain.periodic[d] = b == "p";
@@ -140,7 +142,7 @@ void cmd_timestep(Simulation& sim, const Command& c) {
     sim.dt_safety = s;
     return;
   }
-  sim.dt = a.number("timestep", Quantity::Time, Check::Positive);
+  sim.dt = a.number("time step DT", Quantity::Time, Check::Positive);
   sim.dt_safety = -1;
   a.expect_end();
 }

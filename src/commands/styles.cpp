@@ -1,7 +1,11 @@
 // Commands that create styles or set outputs: contact_style, bond_style, create_bonds, fix, unfix,
 // compute, uncompute, dump, undump, dump_modify, velocity, thermo, thermo_style, thermo_modify, run.
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <unistd.h>
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
@@ -11,6 +15,36 @@
 
 namespace cleave {
 namespace {
+
+// A printf format for one double: literal text around exactly one %[flags][width][.precision]e|f|g
+// conversion ('%%' is a literal '%'). Anything else (%s, %n, %d, two conversions) would make
+// snprintf read an argument that is not there.
+bool valid_float_format(const std::string& f) {
+  int conversions = 0;
+  for (size_t i = 0; i < f.size(); ++i) {
+    if (f[i] != '%') continue;
+    if (i + 1 < f.size() && f[i + 1] == '%') { ++i; continue; }
+    ++i;
+    while (i < f.size() && std::strchr("-+ 0#", f[i])) ++i;
+    size_t w = i;
+    while (i < f.size() && f[i] >= '0' && f[i] <= '9') ++i;
+    if (i - w > 3) return false;
+    if (i < f.size() && f[i] == '.') {
+      size_t p = ++i;
+      while (i < f.size() && f[i] >= '0' && f[i] <= '9') ++i;
+      if (i - p > 2) return false;
+    }
+    if (i >= f.size() || !std::strchr("eEfFgG", f[i])) return false;
+    ++conversions;
+  }
+  return conversions == 1;
+}
+
+std::vector<std::string> fix_ids(const Simulation& sim) {
+  std::vector<std::string> v;
+  for (auto& f : sim.fixes) v.push_back(f->id);
+  return v;
+}
 
 bool valid_id(const std::string& s) {
   if (s.empty()) return false;
@@ -148,7 +182,7 @@ void cmd_unfix(Simulation& sim, const Command& c) {
   std::string id = a.word("fix ID");
   a.expect_end();
   auto it = std::find_if(sim.fixes.begin(), sim.fixes.end(), [&](auto& f) { return f->id == id; });
-  if (it == sim.fixes.end()) c.fail_at(0, "unknown fix '" + id + "'");
+  if (it == sim.fixes.end()) c.fail_at(0, "unknown fix '" + id + "'" + did_you_mean(id, fix_ids(sim)));
   sim.fixes.erase(it);
 }
 
@@ -187,6 +221,16 @@ void cmd_dump(Simulation& sim, const Command& c) {
   StyleArgs sa{sim, c, a, id, c.args[1].text, ""};
   auto d = Registry<Dump>::create(sa, 2);
   a.expect_end();
+  // Say now, at the dump line, when the files cannot be written (not at the first snapshot of a run).
+  std::filesystem::path dir = std::filesystem::path(d->pattern).parent_path();
+  if (dir.empty()) dir = ".";
+  std::error_code ec;
+  if (!std::filesystem::is_directory(dir, ec))
+    c.fail_at(4, fmt::format("cannot write dump file '{}': the directory '{}' does not exist", c.args[4].text,
+                             dir.string()));
+  if (::access(dir.c_str(), W_OK) != 0)
+    c.fail_at(4, fmt::format("cannot write dump file '{}': the directory '{}' is not writable ({})", c.args[4].text,
+                             dir.string(), std::strerror(errno)));
   sim.dumps.push_back(std::move(d));
 }
 
@@ -258,7 +302,13 @@ void cmd_thermo_style(Simulation& sim, const Command& c) {
         bool found = false;
         if (col[0] == 'f') found = sim.find_fix(body) != nullptr;
         else for (auto& cp : sim.computes) found |= cp->id == body;
-        if (!found) c.fail_at(k, fmt::format("unknown {} '{}'", col[0] == 'f' ? "fix" : "compute", body));
+        if (!found) {
+          std::vector<std::string> ids = col[0] == 'f' ? fix_ids(sim) : std::vector<std::string>{};
+          if (col[0] == 'c')
+            for (auto& cp : sim.computes) ids.push_back(cp->id);
+          c.fail_at(k, fmt::format("thermo column '{}': unknown {} '{}' (define it before thermo_style){}", col,
+                                   col[0] == 'f' ? "fix" : "compute", body, did_you_mean(body, ids)));
+        }
       }
       cols.push_back(col);
     }
@@ -276,8 +326,9 @@ void cmd_thermo_modify(Simulation& sim, const Command& c) {
     if (kw == "format") {
       a.choice("format kind", {"float"});
       std::string f = a.word("format");
-      if (f.find('%') == std::string::npos || f.find_first_of("eEfgG") == std::string::npos)
-        a.fail("format must be a printf float format such as %.8g");
+      if (!valid_float_format(f))
+        a.fail(fmt::format("format '{}' must be one printf floating-point conversion such as %.8g, %12.6e or %f "
+                           "(no %s, %d or %n)", f));
       sim.thermo->norm_format = f;
     } else if (kw == "flush") a.choice("flush", {"yes", "no"});   // always flushed
     else if (kw == "norm") a.choice("norm", {"no"});

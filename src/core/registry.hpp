@@ -49,9 +49,12 @@ class Registry {
   static std::unique_ptr<Base> create(StyleArgs& a, size_t name_index) {
     const std::string& name = a.cmd.args.at(name_index).text;
     auto it = entries().find(name);
-    if (it == entries().end())
+    if (it == entries().end()) {
+      std::string known = entries().empty() ? " (this build has no " + std::string(Base::kind) + " styles)"
+                                            : " (known: " + join_names() + ")";
       a.cmd.fail_at(name_index, "unknown " + std::string(Base::kind) + " style '" + name + "'" +
-                                    did_you_mean(name, names()) + " (known: " + join_names() + ")");
+                                    did_you_mean(name, names()) + known);
+    }
     a.style = name;
     return it->second.make(a);
   }

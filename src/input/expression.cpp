@@ -74,6 +74,13 @@ bool is_digit(char c) { return c >= '0' && c <= '9'; }
 
 double truth(bool b) { return b ? 1.0 : 0.0; }
 
+// The expression as quoted in error messages: long ones are cut (the deck line is shown anyway).
+std::string shown(std::string_view text) {
+  constexpr size_t kMax = 100;
+  if (text.size() <= kMax) return std::string(text);
+  return std::string(text.substr(0, kMax)) + "...";
+}
+
 double apply_binary(Op op, double x, double y) {
   switch (op) {
     case Op::Add: return x + y;
@@ -128,6 +135,12 @@ double apply_function(Fn fn, const std::vector<double>& v) {
 }
 
 constexpr int kMaxNesting = 200;  // parentheses/unary depth; keeps the recursive parser off the stack limit
+// Depth of the compiled tree (a chain `a+b+c+...` of N operators is N deep): evaluation recurses once
+// per level, so a very long chain would overflow the stack. Real formulas are a few levels deep.
+constexpr int kMaxTreeDepth = 500;
+// Evaluation depth summed over nested v_ references (each variable's tree adds its own depth).
+constexpr int kMaxEvalDepth = 10000;
+thread_local int g_eval_depth = 0;
 
 }  // namespace
 
@@ -143,6 +156,7 @@ struct Expression::Node {
   int index = 0;          // c_ID[i] / f_ID[i]; 0 when there is no [i]
   int pos = 0;            // where the node starts in the expression text, for error carets
   int len = 1;
+  int depth = 1;          // height of the subtree (1 for a leaf)
 };
 
 std::optional<double> expression_constant(std::string_view name) {
@@ -201,7 +215,7 @@ class ExpressionParser {
 
   [[noreturn]] void fail(size_t pos, size_t len, const std::string& what) const {
     int col = base_col_ >= 0 ? base_col_ + static_cast<int>(pos) : -1;
-    throw ExpressionError(loc_, fmt::format("syntax error in expression '{}': {}", s_, what), col,
+    throw ExpressionError(loc_, fmt::format("syntax error in expression '{}': {}", shown(s_), what), col,
                           static_cast<int>(len), static_cast<int>(pos), static_cast<int>(len));
   }
 
@@ -237,6 +251,15 @@ class ExpressionParser {
   }
 
   int add(Node n) {
+    int d = 0;
+    if (n.a >= 0) d = std::max(d, nodes_[n.a].depth);
+    if (n.b >= 0) d = std::max(d, nodes_[n.b].depth);
+    for (int k : n.args) d = std::max(d, nodes_[k].depth);
+    n.depth = d + 1;
+    if (n.depth > kMaxTreeDepth)
+      fail(static_cast<size_t>(n.pos), static_cast<size_t>(std::max(n.len, 1)),
+           fmt::format("the expression is too long: more than {} operators in one chain (split it into "
+                       "several variables)", kMaxTreeDepth));
     nodes_.push_back(std::move(n));
     return static_cast<int>(nodes_.size()) - 1;
   }
@@ -262,6 +285,7 @@ class ExpressionParser {
       return i;
     }
     n.op = Op::Num;
+    n.depth = 1;
     // The operand nodes stay in the vector unreferenced; expressions are tiny, so no compaction.
     return i;
   }
@@ -570,19 +594,27 @@ double Expression::eval(Variables& vars) const {
 
 double Expression::run(int i, Variables& vars) const {
   const Node& n = (*nodes_)[i];
+  // Nested v_ references each add their own tree: bound the total recursion (stack) depth.
+  struct DepthGuard {
+    DepthGuard() { ++g_eval_depth; }
+    ~DepthGuard() { --g_eval_depth; }
+  } guard;
+  if (g_eval_depth > kMaxEvalDepth)
+    fail(n, fmt::format("expression '{}' is nested too deeply through variable references (more than {} levels "
+                        "in all)", shown(text_), kMaxEvalDepth));
   InputHost& host = vars.host();
   switch (n.op) {
     case Op::Num: return n.value;
     case Op::Name: {
       if (auto v = host.thermo_keyword(n.name)) return *v;
       std::string hint = vars.exists(n.name) ? fmt::format("; did you mean v_{}?", n.name) : "";
-      fail(n, fmt::format("unknown name '{}' in expression '{}'{}", n.name, text_, hint));
+      fail(n, fmt::format("unknown name '{}' in expression '{}'{}", n.name, shown(text_), hint));
     }
     case Op::Var: {
       if (!vars.exists(n.name)) {
         std::vector<std::string> names;
         for (const auto& [k, v] : vars.all()) names.push_back(k);
-        fail(n, fmt::format("undefined variable '{}' in expression '{}'{}", n.name, text_,
+        fail(n, fmt::format("undefined variable '{}' in expression '{}'{}", n.name, shown(text_),
                             did_you_mean(n.name, names)));
       }
       try {
@@ -600,11 +632,11 @@ double Expression::run(int i, Variables& vars) const {
       std::string ref = n.index ? fmt::format("{}_{}[{}]", fix ? 'f' : 'c', n.name, n.index)
                                 : fmt::format("{}_{}", fix ? 'f' : 'c', n.name);
       fail(n, fmt::format("{}: no {} with ID '{}'{} (in expression '{}')", ref, fix ? "fix" : "compute", n.name,
-                          n.index ? fmt::format(" or it has no value {}", n.index) : "", text_));
+                          n.index ? fmt::format(" or it has no value {}", n.index) : "", shown(text_)));
     }
     case Op::Group: {
       if (auto v = host.group_function(n.name, n.group, n.keyword)) return *v;
-      fail(n, fmt::format("{}(): unknown group '{}' (in expression '{}')", n.name, n.group, text_));
+      fail(n, fmt::format("{}(): unknown group '{}' (in expression '{}')", n.name, n.group, shown(text_)));
     }
     case Op::Neg: return -run(n.a, vars);
     case Op::Not: return truth(run(n.a, vars) == 0.0);

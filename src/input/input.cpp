@@ -38,6 +38,8 @@ std::optional<std::string> read_lines(const std::string& path, std::vector<std::
   if (bad) return std::string(std::strerror(err));  // e.g. a directory: "Is a directory"
   lines.clear();
   size_t start = 0;
+  // A UTF-8 byte-order mark (some Windows editors write one) is not part of the first command.
+  if (data.compare(0, 3, "\xEF\xBB\xBF") == 0) start = 3;
   while (start < data.size()) {
     size_t nl = data.find('\n', start);
     size_t end = nl == std::string::npos ? data.size() : nl;
@@ -248,6 +250,9 @@ void Input::run_text(std::string_view text, int base_col, const SourceLoc& loc) 
   std::string expanded;
   Command cmd = parse_text(text, base_col, loc, true, &expanded);
   if (cmd.name.empty()) return;
+  if (command_limit_ > 0 && ++commands_run_ > command_limit_)
+    throw InputError(loc, fmt::format("command limit of {} commands reached (set by the program running this deck)",
+                                      command_limit_));
   switch (echo_) {
     case Echo::None: break;
     case Echo::Screen: host_.message(expanded, false); break;
@@ -259,6 +264,13 @@ void Input::run_text(std::string_view text, int base_col, const SourceLoc& loc) 
   } catch (InputError& e) {
     e.set_loc_if_missing(cmd.loc);
     throw;
+  } catch (const RuntimeError&) {
+    throw;
+  } catch (const std::bad_alloc&) {
+    throw InputError(cmd.loc, cmd.name + ": out of memory");
+  } catch (const std::exception& e) {
+    // Not a deck error the reader or the host described: keep the location, mark it as a bug.
+    throw InputError(cmd.loc, fmt::format("{}: internal error: {}", cmd.name, e.what()));
   }
 }
 
@@ -489,14 +501,16 @@ bool Input::string_like(std::string_view w) {
 bool Input::condition(const Command& cmd, size_t i) {
   std::string text = substitute_arg(cmd, i);
   std::string_view t = deck::trim(text);
-  // "A == B" / "A != B" where either side is a plain word is a string comparison (so
+  // "A == B" / "A != B" whose right side is a plain word is a string comparison (so
   // `if "${alpha} == intact"` works whether alpha is a number or a word).
   size_t sp1 = t.find_first_of(" \t");
   size_t sp2 = t.find_last_of(" \t");
   if (sp1 != std::string_view::npos) {
     std::string_view a = t.substr(0, sp1), b = t.substr(sp2 + 1);
     std::string_view op = deck::trim(t.substr(sp1, sp2 - sp1 + 1));
-    if ((op == "==" || op == "!=") && (string_like(a) || string_like(b))) return (a == b) == (op == "==");
+    // The right-hand side decides: `"${alpha} != intact"` compares words even when alpha is 45, while
+    // in `"brittle == 1"` the left word must be a thermo keyword (an unknown one is an error, not false).
+    if ((op == "==" || op == "!=") && string_like(b)) return (a == b) == (op == "==");
   }
   int base = text == cmd.args[i].text && verbatim(cmd, i) ? cmd.args[i].col : -1;
   Expression e = Expression::parse(text, &cmd.loc, base);

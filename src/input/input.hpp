@@ -7,6 +7,7 @@
 // alone; `print` text, `if` conditions, `include` file names and `variable NAME string` values are
 // then substituted by the command itself (so print "x = $x" works).
 #pragma once
+#include <cstdint>
 #include <map>
 #include <memory>
 #include <optional>
@@ -38,6 +39,9 @@ class Input {
   Echo echo() const { return echo_; }
   // Set when the deck ran `quit [status]`: reading stopped there (not an error); main exits with it.
   std::optional<int> quit_status() const { return quit_; }
+  // Stop with an InputError after this many commands (0, the default: no limit). For harnesses that
+  // run untrusted decks (tests/fuzz), where a `label`/`jump` loop would otherwise never end.
+  void set_command_limit(uint64_t n) { command_limit_ = n; }
 
   Variables& variables() { return vars_; }
   // Evaluate an equal-style expression (used by the engine for v_name in thermo, fix halt, ...).
@@ -78,6 +82,8 @@ class Input {
   bool jump_skip_ = false;     // set by `next` exhausting a variable: the next `jump` is skipped
   std::optional<int> quit_;
   int top_depth_ = 0;          // nesting of run_file/run_string calls (quit unwinds to the outermost)
+  uint64_t command_limit_ = 0;
+  uint64_t commands_run_ = 0;
 };
 
 }  // namespace cleave

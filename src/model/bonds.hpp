@@ -60,6 +60,8 @@ class BondStyle {
   virtual void stiffness(const Simulation& sim, size_t k, double& kn, double& krot) const = 0;
   // Strain energy currently stored in bond k.
   virtual double energy(const Simulation& sim, size_t k) const = 0;
+  // bond_modify: multiply bond k's strengths and stiffnesses; false if the style cannot.
+  virtual bool scale(Simulation& sim, size_t k, double strength, double stiffness) { return false; }
 };
 
 }  // namespace cleave

@@ -4,6 +4,7 @@
 //   bond_style parallel emod E kratio K tensile MEAN STD shear MEAN STD
 //              [cohesion C] [friction_angle PHI] [lambda L] [beta B] [seed S]
 //              [distribution normal|weibull] [weibull_shape M]
+//              [microcracks FRACTION APERTURE] [rate C RATE0]
 //
 // Geometry (R_a, R_b particle radii, t = 2D thickness):
 //   R = lambda min(R_a, R_b);  2D: A = 2 R t, I = 2/3 R^3 t;  3D: A = pi R^2, I = pi R^4 / 4, J = pi R^4 / 2
@@ -17,6 +18,13 @@
 // Strength: sigma = Fn/A + beta |Mb| R / I, tau = |Fs|/A + beta |Mt| R / J (3D). The bond breaks in
 // tension if sigma >= sigma_c, otherwise in shear if tau >= tau_c = c - (Fn/A) tan(phi), with c the bond's
 // shear strength (cohesion) and Fn/A > 0 in tension, so compression raises the shear strength (PFC).
+// Effects (docs/effect_*.md):
+//   microcracks F a: a fraction F of the bonds (drawn at creation) are pre-existing open microcracks in
+//     the cement: they carry no tension, shear or moment, and compression only once their normal
+//     closure exceeds the aperture a: Fn = kn A min(0, Un + a) with Un the accumulated normal
+//     displacement. They never break and count in nbond (crack_closure effect: the concave start).
+//   rate C eps0: strengths scale by 1 + C ln(max(1, |dUn/dt| / (L eps0))), L = R_a + R_b, the bond's
+//     normal strain rate (rate_dependence effect: stronger at faster loading).
 #include <cmath>
 #include <numbers>
 #include <set>
@@ -34,11 +42,12 @@ class BondParallel : public BondStyle {
  public:
   static constexpr const char* doc =
       "bond_style parallel emod E kratio K tensile MEAN STD shear MEAN STD [cohesion C] [friction_angle PHI] "
-      "[lambda L] [beta B] [seed S] [distribution normal|weibull] [weibull_shape M]";
+      "[lambda L] [beta B] [seed S] [distribution normal|weibull] [weibull_shape M] "
+      "[microcracks FRACTION APERTURE] [rate C RATE0]";
 
   // State slots of a bond (BondStore::state), in this order; see state_names().
   enum Slot : int {
-    RAD, KN, KS, AREA, INER, POLAR, SIGC, TAUC, TANPHI, FN, FSX, FSY, FSZ, MBX, MBY, MBZ, MT, NX, NY, NZ, NSLOT
+    RAD, KN, KS, AREA, INER, POLAR, SIGC, TAUC, TANPHI, FN, FSX, FSY, FSZ, MBX, MBY, MBZ, MT, NX, NY, NZ, APERT, UN, LEN, NSLOT
   };
 
   explicit BondParallel(StyleArgs& sa) : BondStyle(sa) {
@@ -50,7 +59,7 @@ class BondParallel : public BondStyle {
     while (!a.done()) {
       size_t at = a.pos();
       std::string kw = a.keyword({"emod", "kratio", "tensile", "shear", "cohesion", "friction_angle", "lambda",
-                                  "beta", "seed", "distribution", "weibull_shape"});
+                                  "beta", "seed", "distribution", "weibull_shape", "microcracks", "rate"});
       if (!seen.insert(kw).second) a.fail_at(at, "keyword '" + kw + "' given twice");
       if (kw == "emod") emod_ = a.number("emod", Quantity::Stress, Check::Positive);
       else if (kw == "kratio") kratio_ = a.number("kratio", Quantity::None, Check::Positive);
@@ -70,7 +79,13 @@ class BondParallel : public BondStyle {
       else if (kw == "beta") beta_ = a.number("beta (moment-contribution factor)", Quantity::None, Check::Fraction);
       else if (kw == "seed") seed_ = static_cast<uint64_t>(a.integer("seed", Check::NonNegative));
       else if (kw == "distribution") weibull = a.choice("distribution", {"normal", "weibull"}) == "weibull";
-      else if (kw == "weibull_shape") {
+      else if (kw == "microcracks") {
+        crack_fraction_ = a.number("microcrack fraction", Quantity::None, Check::Fraction);
+        aperture_ = a.number("microcrack aperture", Quantity::Length, Check::NonNegative);
+      } else if (kw == "rate") {
+        rate_c_ = a.number("rate coefficient C", Quantity::None, Check::NonNegative);
+        rate_ref_ = a.number("reference strain rate RATE0 (1/s)", Quantity::None, Check::Positive);
+      } else if (kw == "weibull_shape") {
         shape_pos = a.pos();
         shape = a.number("weibull_shape", Quantity::None, Check::Positive);
       }
@@ -102,7 +117,8 @@ class BondParallel : public BondStyle {
   int state_size() const override { return NSLOT; }
   std::vector<std::string> state_names() const override {
     return {"radius", "kn", "ks", "A", "I", "J", "sigma_c", "tau_c", "tan_phi", "fn",
-            "fs_x", "fs_y", "fs_z", "mb_x", "mb_y", "mb_z", "mt", "n_x", "n_y", "n_z"};
+            "fs_x", "fs_y", "fs_z", "mb_x", "mb_y", "mb_z", "mt", "n_x", "n_y", "n_z",
+            "aperture", "un", "length"};
   }
 
   void init_bond(Simulation& sim, size_t k, int i, int j) override {
@@ -129,6 +145,18 @@ class BondParallel : public BondStyle {
     s[TANPHI] = tan_phi_;
     Pair ps = pair_state(sim, i, j, sim.domain.dimension);
     store3(s + NX, ps.n);
+    s[LEN] = p.radius[i] + p.radius[j];
+    // Drawn after the strengths so that switching microcracks on leaves every strength unchanged.
+    if (crack_fraction_ > 0 && rng_.uniform() < crack_fraction_) s[APERT] = std::max(aperture_, 1e-300);
+  }
+
+  bool scale(Simulation& sim, size_t k, double strength, double stiffness) override {
+    double* s = sim.bonds.st(k);
+    s[SIGC] *= strength;
+    s[TAUC] *= strength;
+    s[KN] *= stiffness;
+    s[KS] *= stiffness;
+    return true;
   }
 
   void compute(Simulation& sim) override {
@@ -176,6 +204,17 @@ class BondParallel : public BondStyle {
       const int a = B.ia[k], b = B.ib[k];
       Pair ps = pair_state(sim, a, b, D, 0.5 * dt);
       const V3 n = ps.n;
+      if (s[APERT] > 0) {  // an open microcrack: compression only, once closed
+        if (dt != 0) s[UN] += dt * dot(ps.vrel, ps.nm);
+        double Fc = s[KN] * s[AREA] * std::min(0.0, s[UN] + s[APERT]);
+        s[FN] = Fc;
+        store3(s + NX, n);
+        if (Fc != 0) {
+          if (tally) stored += 0.5 * Fc * Fc / (s[KN] * s[AREA]);
+          apply_pair(sim, a, b, ps, (-Fc) * n, V3{});
+        }
+        continue;
+      }
       V3 n0 = load3(s + NX);
       if (dot(n0, n0) == 0) n0 = n;
       double Fn = s[FN], Mt = s[MT];
@@ -206,9 +245,14 @@ class BondParallel : public BondStyle {
       const double sigma = sig_n + beta * norm(Mb) * R / s[INER];
       double tau = norm(Fs) / A;
       if (D == 3) tau += beta * std::abs(Mt) * R / s[POLAR];
+      double gain = 1.0;
+      if (rate_c_ > 0 && dt != 0) {
+        double rate = std::abs(dot(ps.vrel, ps.nm)) / s[LEN];
+        if (rate > rate_ref_) gain = 1.0 + rate_c_ * std::log(rate / rate_ref_);
+      }
       int mode = 0;
-      if (sigma >= s[SIGC]) mode = static_cast<int>(CrackMode::Tensile);
-      else if (tau >= s[TAUC] - sig_n * s[TANPHI]) mode = static_cast<int>(CrackMode::Shear);
+      if (sigma >= gain * s[SIGC]) mode = static_cast<int>(CrackMode::Tensile);
+      else if (tau >= gain * s[TAUC] - sig_n * s[TANPHI]) mode = static_cast<int>(CrackMode::Shear);
       if (mode) {
         double released = strain_energy(s);
         sim.break_bond(k, static_cast<CrackMode>(mode), released, R);
@@ -227,6 +271,8 @@ class BondParallel : public BondStyle {
   bool has_cohesion_ = false;
   double cohesion_ = 0, tan_phi_ = 0;
   double lambda_ = 1.0, beta_ = 1.0;
+  double crack_fraction_ = 0, aperture_ = 0;
+  double rate_c_ = 0, rate_ref_ = 1;
   uint64_t seed_ = 12345;
   Rng rng_;
   int64_t last_step_ = 0;

@@ -82,6 +82,12 @@ void pair_loop(Simulation& sim, const Kernel& law) {
       double* h = hist + static_cast<size_t>(q) * hs;
       if (d2 >= rsum * rsum) {
         if (touch[q]) {
+          // The dashpot acted over the first half of this step (its force was in the last kick).
+          if (has_fd && update && h[3] != 0.0) {
+            const double inv = 1.0 / std::sqrt(d2);
+            const double vn = ((VX[j] - VX[i]) * dx + (VY[j] - VY[i]) * dy + (D2 ? 0.0 : (VZ[j] - VZ[i]) * dz)) * inv;
+            e_damp += -0.5 * h[3] * vn * dt;
+          }
           touch[q] = 0;
           for (int k = 0; k < hs; ++k) h[k] = 0.0;
         }

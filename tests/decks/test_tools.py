@@ -22,6 +22,7 @@ ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)
 TOOLS = os.path.join(ROOT, "tools")
 PLOT = os.path.join(TOOLS, "cleave_plot.py")
 SHARED = os.path.join(os.path.dirname(ROOT), "shared", "data", "red_sandstone")
+sys.dont_write_bytecode = True  # no __pycache__ in the source tree
 sys.path.insert(0, TOOLS)
 
 from cleave_post import dump as dp  # noqa: E402

@@ -317,11 +317,11 @@ def stages(strain, stress, lateral=None, cracks=None, dimension=2, window=0.08, 
       two-segment fit (ramp, then plateau) to ``E_t`` over the grid from the first point to the end of the
       linear stage (leaving out the first half-window, whose E_t comes from one-sided windows, when the
       concave stage is longer than a window), i.e. where the tangent modulus stops rising and reaches its
-      linear-stage plateau. When
-      ``E_t`` already lies on the plateau at the first point (no concave start), the first point.
+      linear-stage plateau. When the linear stage starts at the first point (no concave start), the first
+      point.
     * ``sigma_ci``, ``eps_ci`` - crack initiation, end of the linear stage (stage 2). With ``cracks`` (a
-      crack or broken-bond count per row): the first row where the count exceeds its initial value by at
-      least ``max(1, crack_fraction * (count at peak - initial count))`` (default: the first crack). Without
+      crack or broken-bond count per row): the first row where the count exceeds its value at the start
+      of loading by at least ``max(1, crack_fraction * (count at peak - initial count))`` (default: the first crack). Without
       (or when no crack forms before the peak): the first departure from linearity, the knee of a
       two-segment fit (plateau, then fall) to ``E_t`` from the middle of the linear stage to the first
       point after it where ``E_t < cd_fraction * E_linear`` (the peak if none), i.e. where the curve starts
@@ -332,7 +332,8 @@ def stages(strain, stress, lateral=None, cracks=None, dimension=2, window=0.08, 
       point after the linear stage (and after ``eps_ci``) where ``E_t`` falls below
       ``cd_fraction * E_linear`` (default 50 %), interpolated between grid points. The peak when neither
       happens before it.
-    * ``post_peak_drop``: :func:`post_peak_drop`; ``sigma_end``, ``eps_end``: the last row.
+    * ``post_peak_drop``: :func:`post_peak_drop`; ``sigma_end``, ``eps_end``: the last row;
+      ``sigma_start``, ``eps_start``: the start of loading (:func:`loading_start`).
     * ``methods``: which rule gave each stage (text), ``warnings``: list of text.
 
     The order sigma_cc <= sigma_ci <= sigma_cd <= sigma_c is not forced; a violation is reported in
@@ -386,12 +387,12 @@ def stages(strain, stress, lateral=None, cracks=None, dimension=2, window=0.08, 
     ci_done = False
     if cracks is not None:
         e_c, s_c, n_c = _clean(strain, stress, cracks)
-        i0, ipk = loading_start(s_c), int(np.argmax(s_c))
-        n0 = n_c[i0]
+        c0, ipk = loading_start(s_c), int(np.argmax(s_c))
+        n0 = n_c[c0]
         need = max(1.0, crack_fraction * (n_c[ipk] - n0))
-        hit = np.nonzero(n_c[i0:ipk + 1] - n0 >= need)[0]
+        hit = np.nonzero(n_c[c0:ipk + 1] - n0 >= need)[0]
         if len(hit):
-            j = i0 + int(hit[0])
+            j = c0 + int(hit[0])
             res["sigma_ci"], res["eps_ci"] = float(s_c[j]), float(e_c[j])
             res["methods"]["ci"] = (f"first row with >= {need:g} crack(s) more than at the start"
                                     if need > 1 else "first crack")

@@ -47,7 +47,8 @@ void check_page(const std::string& page, std::vector<std::string>& missing) {
 
 template <class Base>
 void check_styles(const std::string& kind, std::vector<std::string>& missing) {
-  for (auto& [name, e] : Registry<Base>::entries()) check_page(page_name(kind, name), missing);
+  for (auto& [name, e] : Registry<Base>::entries())
+    if (name.rfind("test_", 0) != 0) check_page(page_name(kind, name), missing);  // test_*: styles of the tests
 }
 
 TEST(Docs, EveryCommandAndStyleHasAPage) {

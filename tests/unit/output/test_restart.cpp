@@ -44,14 +44,14 @@ std::string specimen(const Case& c) {
            "create_particles 1 region box radius uniform 1.2mm 1.8mm density 2650 porosity 0.5 seed 11\n"
            "region low block INF INF INF INF INF 0.008\ngroup low region low\n";
   return "units si\ndimension 2\nboundary f f p\nregion box block 0 0.012 0 0.024 -0.5 0.5\ncreate_box 2 box\n"
-         "create_particles 1 region box radius uniform 0.3mm 0.45mm density 2650 porosity 0.18 seed 11\n"
+         "create_particles 1 region box radius uniform 0.4mm 0.6mm density 2650 porosity 0.18 seed 11\n"
          "region low block INF INF INF 0.008 INF INF\ngroup low region low\n";
 }
 
 // Everything the deck declares again after read_restart (as in LAMMPS): styles, fixes, thermo.
 std::string styles(const Case& c) {
   const char* axis = c.dim == 3 ? "z" : "y";
-  std::string vel = c.dim == 3 ? "0 0 -1" : "0 -1 0";
+  std::string vel = c.dim == 3 ? "0 0 -1" : "0 -4 0";
   return fmt::format(
       "contact_style linear kn 1e6 ks 5e5 friction 0.5{}\n"
       "bond_style parallel emod 10GPa kratio 2 tensile 2MPa 0.5MPa shear 4MPa 1MPa seed 3\n"

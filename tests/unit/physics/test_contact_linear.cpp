@@ -75,6 +75,7 @@ TEST(ContactLinear, DashpotRestitutionMatchesAnalytic) {
     EXPECT_NEAR(c.v_out / c.v_in, e, 0.02 * e) << "beta " << beta;
     // The dashpot's work is the lost kinetic energy.
     EXPECT_NEAR(c.edamp, c.e0 - c.e_end, 1e-3 * c.e0) << "beta " << beta;
+    EXPECT_LT(c.max_energy_error, 1e-6) << "beta " << beta;  // ke + econtact + edamp, every step
   }
 }
 
@@ -196,6 +197,24 @@ TEST(ContactLinear, ObliqueContactForcesAndTorques) {
   }
 }
 
+TEST(ContactLinear, SetupEvaluationDoesNotLoadTheShearSpring) {
+  // `run 0`: forces at the current state, no time step taken, so no tangential displacement.
+  auto sim = make_sim(2, -1, 1);
+  add(*sim, 0, 0, 0, 0.01, 2650);
+  add(*sim, 0.0199, 0, 0, 0.01, 2650);
+  cmd(*sim, "contact_style linear kn 1e6 ks 1e6 friction 0.5");
+  cmd(*sim, "fix 1 all nve/sphere");
+  cmd(*sim, "timestep 1e-6");
+  sim->particles.vy[1] = 0.5;
+  sim->particles.wz[0] = 20;
+  sim->run(0);
+  EXPECT_NEAR(sim->particles.fx[1], 1e6 * 1e-4, 1e-6);
+  EXPECT_EQ(sim->particles.fy[1], 0.0);
+  EXPECT_EQ(sim->particles.tz[0], 0.0);
+  sim->run(1);  // one step: now it is loaded
+  EXPECT_NE(sim->particles.fy[1], 0.0);
+}
+
 TEST(ContactLinear, CoulombCapAndSlipEnergy) {
   const double kn = 2e6, mu = 0.001;
   Pair P = oblique_pair(7, "contact_style linear kn 2e6 ks 1e6 friction 0.001");
@@ -226,6 +245,33 @@ TEST(ContactLinear, ShearSpringIsRotatedAndKeptAcrossSteps) {
   double s1[3];
   for (int d = 0; d < 3; ++d) s1[d] = (d == 0 ? p.fx[j] : d == 1 ? p.fy[j] : p.fz[j]) - fn0 * P.n[d];
   for (int d = 0; d < 3; ++d) EXPECT_NEAR(s1[d], s0[d], 1e-12 * fn0);
+  // Turn the pair rigidly by 0.2 rad about an axis normal to n (same overlap): the stored shear
+  // force is rotated onto the new tangent plane with its size kept.
+  {
+    size_t i = idx(*P.sim, P.a);
+    double ax[3];
+    double e[3] = {1, 0, 0};
+    cross(P.n, e, ax);
+    double la = std::sqrt(ax[0] * ax[0] + ax[1] * ax[1] + ax[2] * ax[2]);
+    for (int d = 0; d < 3; ++d) ax[d] /= la;
+    double t[3];
+    cross(ax, P.n, t);  // unit, normal to n
+    double c = std::cos(0.2), sn = std::sin(0.2), n2[3];
+    for (int d = 0; d < 3; ++d) n2[d] = c * P.n[d] + sn * t[d];
+    double dist = P.ri + P.rj - P.delta;
+    p.x[j] = p.x[i] + dist * n2[0];
+    p.y[j] = p.y[i] + dist * n2[1];
+    p.z[j] = p.z[i] + dist * n2[2];
+    p.zero_forces();
+    P.sim->contact->compute(*P.sim);
+    double f[3] = {p.fx[j], p.fy[j], p.fz[j]};
+    double fn = f[0] * n2[0] + f[1] * n2[1] + f[2] * n2[2];
+    EXPECT_NEAR(fn, fn0, 1e-9 * fn0);
+    double ft2 = 0, s02 = 0;
+    for (int d = 0; d < 3; ++d) { ft2 += std::pow(f[d] - fn * n2[d], 2); s02 += s0[d] * s0[d]; }
+    EXPECT_NEAR(std::sqrt(ft2), std::sqrt(s02), 1e-9 * std::sqrt(s02));
+    EXPECT_GT(std::sqrt(s02), 1e-6 * fn0);  // the check above is not trivial
+  }
   // Separating clears the history.
   p.x[j] += 0.1;
   p.zero_forces();

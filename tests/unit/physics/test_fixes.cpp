@@ -16,6 +16,8 @@ TEST(FixNVESphere, FreeFallIsExact) {
     auto sim = make_sim(dim, -1, 1);
     const double r = 0.01, rho = 2650, y0 = 0.5, g = 9.81, dt = 1e-4;
     add(*sim, 0.1, y0, 0, r, rho);
+    const double v0 = 0.3;
+    sim->particles.vy[0] = v0;
     cmd(*sim, "fix 1 all nve/sphere damp/local 0.0");
     cmd(*sim, "fix grav all gravity 9.81 vector 0 -2 0");
     cmd(*sim, "timestep " + num(dt));
@@ -23,13 +25,13 @@ TEST(FixNVESphere, FreeFallIsExact) {
     const int n = 3000;
     sim->run(n);
     const double t = n * dt, m = sim->particles.mass[0];
-    EXPECT_NEAR(sim->particles.y[0], y0 - 0.5 * g * t * t, 1e-12);
-    EXPECT_NEAR(sim->particles.vy[0], -g * t, 1e-11);
+    EXPECT_NEAR(sim->particles.y[0], y0 + v0 * t - 0.5 * g * t * t, 1e-12);
+    EXPECT_NEAR(sim->particles.vy[0], v0 - g * t, 1e-11);
     EXPECT_EQ(sim->particles.x[0], 0.1);
     EXPECT_EQ(sim->particles.z[0], 0.0);
     // Gravity's work is the kinetic energy gained.
     EXPECT_NEAR(sim->energy.boundary, m * g * (y0 - sim->particles.y[0]), 1e-9 * sim->energy.boundary);
-    EXPECT_NEAR(sim->energy.boundary, sim->kinetic_energy(), 1e-9 * sim->energy.boundary);
+    EXPECT_NEAR(sim->energy.boundary, sim->kinetic_energy() - 0.5 * m * v0 * v0, 1e-9 * sim->energy.boundary);
     EXPECT_NEAR(*sim->find_fix("grav")->vector(2), -m * g, 1e-12 * m * g);
   }
 }
@@ -43,7 +45,7 @@ TEST(FixMove, PrescribedComponentsMoveExactlyAndNullIsIntegrated) {
   cmd(*sim, "group mv id 1 2");
   cmd(*sim, "contact_style linear kn 1e6 ks 1e6 friction 0.5");
   cmd(*sim, "fix 1 all nve/sphere");  // must skip group mv (fix move integrates it)
-  cmd(*sim, "fix grav all gravity 9.81 vector 0 -1 0");
+  cmd(*sim, "fix grav all gravity " + num(9.81 * std::sqrt(2.0)) + " vector 1 -1 0");  // 9.81 along +x and -y
   cmd(*sim, "fix mv mv move linear 0.1 NULL -0.05");
   cmd(*sim, "timestep " + num(dt));
   cmd(*sim, "thermo 0");
@@ -62,9 +64,14 @@ TEST(FixMove, PrescribedComponentsMoveExactlyAndNullIsIntegrated) {
     EXPECT_EQ(p.wx[i], 0.0);
     EXPECT_EQ(p.wz[i], 0.0);
   }
+  // Energy: along the set components (x, z) the fix cancels gravity's work; what remains in ebound is
+  // gravity's work on the NULL (y) motion and on particle 3, the kinetic energy the fix gave when it
+  // set the velocities, minus the spin energy it removed.
+  const double erot0 = 0.5 * sim->particles.inertia[0] * 9 + 0.5 * sim->particles.inertia[1] * 4;
+  EXPECT_NEAR(sim->energy.boundary, sim->kinetic_energy() - erot0, 1e-9 * sim->kinetic_energy());
   size_t k = idx(*sim, 3);
   EXPECT_NEAR(p.y[k], 0.5 - 0.5 * g * t * t, 1e-12);
-  EXPECT_EQ(p.x[k], 0.4);
+  EXPECT_NEAR(p.x[k], 0.4 + 0.5 * g * t * t, 1e-12);
 }
 
 TEST(FixSetForce, ZeroesForceAndReportsTheOriginal) {

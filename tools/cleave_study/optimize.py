@@ -1,0 +1,221 @@
+"""Bounded Levenberg-Marquardt on normalised parameters, with finite-difference Jacobians refreshed by
+Broyden rank-one updates (every run counts: a DEM run of a small specimen costs seconds).
+
+Every fitted quantity (a free base parameter, an effect's parameter) is mapped to z in [0, 1] over its
+bounds (linearly, or in log space for `log: true`). The residual vector is the objective's weighted one, so
+the sum of squares is error^2. A Jacobian column is a forward difference of step ``h`` in z (backward at
+the upper bound). A step solves (J'J + lambda diag(J'J)) dz = -J'r, is limited to ``max_step`` in every
+coordinate and kept inside [0, 1] (coordinates pushed against a bound are held there and the rest solved
+again). A step that lowers the error is taken and lambda falls; otherwise lambda grows. Either way the
+Jacobian gets the Broyden update from the new point, and it is recomputed by finite differences when two
+steps in a row fail.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from . import effects as fx
+
+
+class Coord:
+    def __init__(self, kind, name, lo, hi, log, effect=None, unit=""):
+        self.kind, self.name, self.lo, self.hi, self.log, self.effect, self.unit = kind, name, lo, hi, log, effect, unit
+
+    @property
+    def label(self):
+        return self.name if self.kind == "base" else f"{self.effect}.{self.name}"
+
+
+class Space:
+    """The fitted coordinates of a model state; everything else comes from ``fixed`` (a state)."""
+
+    def __init__(self, study, fixed, base=True, effect_params=()):
+        self.study = study
+        self.fixed = fixed
+        self.coords = []
+        if base:
+            for f in study.free:
+                self.coords.append(Coord("base", f.name, f.lo, f.hi, f.log, unit=f.unit))
+        for eff, pname in effect_params:
+            p = study.catalogue[eff].param(pname)
+            self.coords.append(Coord("effect", pname, p.lo, p.hi, p.log, effect=eff, unit=p.unit))
+
+    def __len__(self):
+        return len(self.coords)
+
+    def value(self, st, c):
+        if c.kind == "base":
+            return float(st["base"].get(c.name, self.study.start_values()[c.name]))
+        return float(st["effects"][c.effect][c.name])
+
+    def to_z(self, st):
+        return np.array([fx.to_unit(min(max(self.value(st, c), c.lo), c.hi), c.lo, c.hi, c.log) for c in self.coords])
+
+    def to_state(self, z):
+        st = {"base": dict(self.fixed["base"]), "effects": {k: dict(v) for k, v in self.fixed["effects"].items()}}
+        for zi, c in zip(z, self.coords):
+            v = fx.from_unit(float(zi), c.lo, c.hi, c.log)
+            if c.kind == "base":
+                st["base"][c.name] = v
+            else:
+                st["effects"].setdefault(c.effect, self.study.catalogue[c.effect].defaults())[c.name] = v
+        return st
+
+    def values(self, z):
+        return {c.label: fx.from_unit(float(zi), c.lo, c.hi, c.log) for zi, c in zip(z, self.coords)}
+
+
+def _solve(J, rw, z, lam, max_step):
+    p = J.shape[1]
+    free = np.ones(p, bool)
+    dz = np.zeros(p)
+    for _ in range(p + 1):
+        A = J[:, free].T @ J[:, free]
+        g = J[:, free].T @ (rw + J[:, ~free] @ dz[~free])
+        D = np.diag(np.maximum(np.diag(A), 1e-12))
+        try:
+            d = -np.linalg.solve(A + lam * D + 1e-12 * np.eye(len(A)), g)
+        except np.linalg.LinAlgError:
+            d = -g / (np.diag(A) + 1e-9)
+        d = np.clip(d, -max_step, max_step)
+        dz[free] = d
+        znew = z + dz
+        out = free & ((znew < 0) | (znew > 1))
+        if not out.any():
+            break
+        for i in np.nonzero(out)[0]:
+            dz[i] = (0.0 if znew[i] < 0 else 1.0) - z[i]
+            free[i] = False
+        if not free.any():
+            break
+    return np.clip(z + dz, 0.0, 1.0) - z
+
+
+class FitResult:
+    def __init__(self):
+        self.z = None
+        self.r = None
+        self.error = math.inf
+        self.J = None
+        self.history = []  # (n_evals, error)
+        self.evals = 0
+        self.sim = None
+        self.results = None
+
+
+def jacobian(ev, space, z, rw, h=0.08, label="jacobian", cols=None):
+    """Forward-difference Jacobian of the weighted residuals (columns ``cols``, default all)."""
+    cols = list(range(len(z))) if cols is None else list(cols)
+    pts, steps = [], []
+    for j in cols:
+        hj = h if z[j] + h <= 1.0 else -h
+        zz = z.copy()
+        zz[j] += hj
+        pts.append(space.to_state(zz))
+        steps.append(hj)
+    out = ev.evaluate(pts, label)
+    J = np.zeros((len(rw), len(z)))
+    extra = []
+    for k, j in enumerate(cols):
+        rwj = ev.obj.weighted(out[k][0])
+        J[:, j] = (rwj - rw) / steps[k]
+        extra.append((pts[k], out[k]))
+    return J, extra
+
+
+def levenberg_marquardt(ev, space, z0, r0=None, J0=None, max_iter=5, h=0.08, max_step=0.3, tol=0.01,
+                        label="fit", log=None):
+    """Minimise the error over the coordinates of ``space`` from z0 (see module doc). Returns a FitResult
+    (best point seen, its residuals and the final Jacobian)."""
+    log = log or (lambda m: None)
+    fr = FitResult()
+    z = np.asarray(z0, float).copy()
+    if r0 is None:
+        r, sim, res = ev.evaluate([space.to_state(z)], f"{label}: start")[0]
+        fr.evals += 1
+    else:
+        r, sim, res = r0
+    rw = ev.obj.weighted(r)
+    err = float(np.linalg.norm(rw))
+    fr.z, fr.r, fr.error, fr.sim, fr.results = z.copy(), r, err, sim, res
+    fr.history.append((fr.evals, err))
+    if len(z) == 0:
+        return fr
+    if J0 is None:
+        J, _ = jacobian(ev, space, z, rw, h, f"{label}: sensitivities")
+        fr.evals += len(z)
+    else:
+        J = J0.copy()
+    lam = 1e-2
+    fails = 0
+    small = 0
+    for it in range(max_iter):
+        dz = _solve(J, rw, z, lam, max_step)
+        if np.max(np.abs(dz)) < 2e-3:
+            log(f"  {label}: step below 0.002 in every coordinate, stop")
+            break
+        zt = z + dz
+        rt, simt, rest = ev.evaluate([space.to_state(zt)], f"{label}: iteration {it + 1}")[0]
+        fr.evals += 1
+        rwt = ev.obj.weighted(rt)
+        errt = float(np.linalg.norm(rwt))
+        # Broyden update with the new information
+        J = J + np.outer((rwt - rw) - J @ dz, dz) / float(dz @ dz)
+        log(f"  {label}: iteration {it + 1}: error {errt:.3f} (was {err:.3f}), lambda {lam:.2g}")
+        if errt < err:
+            rel = (err - errt) / err
+            z, r, rw, err, sim, res = zt, rt, rwt, errt, simt, rest
+            lam = max(lam / 3, 1e-4)
+            fails = 0
+            fr.z, fr.r, fr.error, fr.sim, fr.results = z.copy(), r, err, sim, res
+            small = small + 1 if rel < tol else 0
+            if small >= 2:
+                break
+        else:
+            lam *= 4
+            fails += 1
+            if fails == 2 and it < max_iter - 1:
+                J, _ = jacobian(ev, space, z, rw, h, f"{label}: sensitivities again")
+                fr.evals += len(z)
+                fails = 0
+        fr.history.append((fr.evals, fr.error))
+    fr.J = J
+    return fr
+
+
+def uncertainty(J, r_error, coords, z, weights):
+    """Standard deviations (parameter units and relative) and correlations of the fitted coordinates.
+
+    ``J`` is the Jacobian of the weighted residuals sqrt(w/W) r, ``weights`` the w of the entries. With
+    r ~ N(0, 1) (each residual one standard uncertainty), the weighted least-squares estimate has the sandwich
+    covariance (Jr' W Jr)^-1 (Jr' W^2 Jr) (Jr' W Jr)^-1, Jr = dr/dz; it is inflated by error^2 when the
+    final error exceeds 1 (the model does not fit to within the uncertainties)."""
+    p = J.shape[1]
+    w = np.asarray(weights, float)
+    W = w.sum()
+    Jr = J / np.sqrt(w / W)[:, None]
+    A = Jr.T @ (w[:, None] * Jr)
+    B = Jr.T @ ((w ** 2)[:, None] * Jr)
+    try:
+        Ai = np.linalg.inv(A + 1e-12 * np.trace(A) * np.eye(p))
+        C = Ai @ B @ Ai
+    except np.linalg.LinAlgError:
+        C = np.full((p, p), np.inf)
+    C = C * max(1.0, r_error ** 2)
+    out = []
+    sd = np.sqrt(np.clip(np.diag(C), 0, np.inf))
+    for i, c in enumerate(coords):
+        v = fx.from_unit(float(z[i]), c.lo, c.hi, c.log)
+        if c.log:
+            rel = sd[i] * (math.log(c.hi) - math.log(c.lo))
+            sdv = rel * v
+        else:
+            sdv = sd[i] * (c.hi - c.lo)
+            rel = sdv / abs(v) if v != 0 else math.inf
+        at_bound = bool(z[i] < 0.02 or z[i] > 0.98)
+        out.append({"name": c.label, "value": v, "std": float(sdv), "rel_std": float(rel), "at_bound": at_bound})
+    with np.errstate(invalid="ignore", divide="ignore"):
+        corr = C / np.outer(sd, sd)
+    return out, np.nan_to_num(corr)

@@ -1,0 +1,277 @@
+"""Running cleave for the tests of a study: deck variables of a model state, a result cache keyed by a hash
+of everything that makes a run (template text, parameter-set text, variables, binary), a pool of N
+concurrent cleave processes (-j N) and a progress line with an estimate of the time left.
+
+A *model state* is ``{"base": {var: SI value}, "effects": {effect: {param: value}}}``: the free base
+parameters (tied variables follow them) and the effects switched on with their parameters.
+"""
+from __future__ import annotations
+
+import concurrent.futures as cf
+import hashlib
+import json
+import math
+import os
+import shutil
+import subprocess
+import sys
+import threading
+import time
+
+import numpy as np
+
+from . import effects as fx
+from .units import fmt, si
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, os.path.normpath(os.path.join(HERE, "..")))
+from cleave_post.logfile import LogError, thermo  # noqa: E402
+
+COLUMNS = ["v_strain", "v_stress", "v_lateral", "nbroken", "ntensile", "nshear"]
+
+
+class RunError(RuntimeError):
+    pass
+
+
+def find_binary(explicit=None):
+    for cand in (explicit, os.environ.get("CLEAVE_BINARY"),
+                 os.path.normpath(os.path.join(HERE, "..", "..", "build", "cleave"))):
+        if cand and os.path.isfile(cand) and os.access(cand, os.X_OK):
+            return os.path.abspath(cand)
+    raise RunError("cleave binary not found: give --cleave PATH or set CLEAVE_BINARY (or build build/cleave)")
+
+
+def state(base=None, effects=None):
+    return {"base": dict(base or {}), "effects": {k: dict(v) for k, v in (effects or {}).items()}}
+
+
+def _file_text(path):
+    with open(path, "rb") as fh:
+        return fh.read()
+
+
+class Runner:
+    """Turns (test, model state) into cleave runs; caches and parallelises them."""
+
+    def __init__(self, study, binary=None, jobs=1, cache_dir=None, progress=True, timeout=900, log=None):
+        self.study = study
+        self.binary = find_binary(binary)
+        self.jobs = max(1, int(jobs))
+        self.cache_dir = os.path.abspath(cache_dir or os.environ.get("CLEAVE_STUDY_CACHE")
+                                         or os.path.join(os.getcwd(), ".cleave_study_cache"))
+        os.makedirs(self.cache_dir, exist_ok=True)
+        self.progress = progress
+        self.timeout = timeout
+        self.log = log or (lambda msg: print(msg, file=sys.stderr, flush=True))
+        st = os.stat(self.binary)
+        self._bin_sig = f"{self.binary}:{st.st_size}:{int(st.st_mtime)}"
+        self._templates = {k: _file_text(p) for k, p in study.templates.items() if os.path.exists(p)}
+        self._params_text = _file_text(study.params_file)
+        self.n_run = 0          # runs executed (not cached) by this runner
+        self.n_cached = 0
+        self.cpu_seconds = 0.0
+        self._durations = {}    # kind -> list of run times
+        self._lock = threading.Lock()
+        self.phase = ""
+        self._failed = {}
+
+    # ---------- deck variables ----------
+    def base_vars(self, st):
+        """Deck variables of the free parameters (and their ties) of a state."""
+        s = self.study
+        out = {}
+        for f in s.free:
+            v = float(st["base"].get(f.name, s.start_values()[f.name]))
+            out[f.name] = v
+            file_v = si(s.fixed_vars.get(f.name, s.file_params[f.name]), f.name)
+            for t in f.tie:
+                tv = si(s.fixed_vars.get(t, s.file_params[t]), t)
+                out[t] = tv * (v / file_v) if file_v != 0 else tv
+        for k, v in st["base"].items():  # any other base variable given explicitly
+            if k not in out:
+                out[k] = float(v)
+        return out
+
+    def test_vars(self, test, st, seed=None):
+        s = self.study
+        v = {"params_file": s.params_file}
+        for k, x in s.fixed_vars.items():
+            v[k] = fmt(si(x, k)) if _numeric(x) else str(x)
+        sc = s.geometry_scale
+        if test.kind == "ucs":
+            v["width"] = fmt(test.width * sc)
+            v["height"] = fmt(test.height * sc)
+            if test.flaw is None:
+                v["flaw_angle"] = "none"
+            else:
+                v["flaw_angle"] = fmt(test.flaw["angle"])
+                v["flaw_length"] = fmt(test.flaw["length"] * sc)
+                w = test.flaw["width"] * sc
+                if s.min_flaw_width is not None:
+                    w = max(w, s.min_flaw_width)
+                v["flaw_width"] = fmt(w)
+        else:
+            v["diameter"] = fmt(test.diameter * sc)
+        if test.platen_speed is not None:
+            v["platen_speed"] = fmt(test.platen_speed)
+        elif test.strain_rate is not None and s.reference_rate and s.reference_speed:
+            v["platen_speed"] = fmt(s.reference_speed * test.strain_rate / s.reference_rate)
+        elif s.reference_speed:
+            v["platen_speed"] = fmt(s.reference_speed)
+        for k, x in self.base_vars(st).items():
+            v[k] = fmt(x)
+        hooks = fx.combine_hooks(st.get("effects") or {}, s.catalogue)
+        for k, x in hooks.items():
+            if x != "":
+                v[k] = x
+        for k, x in test.vars.items():
+            v[k] = fmt(si(x, k)) if _numeric(x) else str(x)
+        if seed is not None:
+            v["seed"] = str(seed)
+        return v
+
+    def key(self, kind, vars_):
+        h = hashlib.sha256()
+        h.update(self._templates.get(kind, b""))
+        h.update(self._params_text)
+        h.update(self._bin_sig.encode())
+        h.update(json.dumps(sorted(vars_.items())).encode())
+        return h.hexdigest()[:20]
+
+    # ---------- running ----------
+    def _run_one(self, kind, vars_, key):
+        if key in self._failed:
+            return self._failed[key]
+        d = os.path.join(self.cache_dir, key)
+        res_path = os.path.join(d, "result.json")
+        if os.path.exists(res_path):
+            with open(res_path) as fh:
+                r = json.load(fh)
+            with self._lock:
+                self.n_cached += 1
+            return _unpack(r)
+        os.makedirs(d, exist_ok=True)
+        template = self.study.templates[kind]
+        cmd = [self.binary, "-in", template]
+        for k, x in vars_.items():
+            cmd += ["-var", k, str(x)]
+        cmd += ["-log", "log.cleave", "-screen", "none"]
+        with open(os.path.join(d, "cmd.txt"), "w") as fh:
+            fh.write(" ".join(_q(c) for c in cmd) + "\n")
+        t0 = time.time()
+        try:
+            p = subprocess.run(cmd, cwd=d, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                               timeout=self.timeout)
+            rc, err = p.returncode, (p.stderr or "") + (p.stdout or "")
+        except subprocess.TimeoutExpired:
+            rc, err = -1, f"timed out after {self.timeout} s"
+        dt = time.time() - t0
+        r = {"ok": False, "error": None, "time": dt, "key": key, "kind": kind}
+        if rc != 0:
+            msg = "\n".join(ln for ln in err.splitlines() if ln.strip())[-2000:]
+            r["error"] = f"cleave exited with status {rc}: {msg}"
+        else:
+            try:
+                t = thermo(os.path.join(d, "log.cleave"), ["v_strain", "v_stress"])
+                r["curve"] = {c: [float(x) for x in t[c]] for c in COLUMNS if c in t}
+                r["ok"] = len(r["curve"]["v_strain"]) >= 3
+                if not r["ok"]:
+                    r["error"] = "fewer than 3 thermo rows"
+            except (LogError, OSError) as e:
+                r["error"] = f"cannot read the log: {e}"
+        if r["ok"]:
+            with open(res_path + ".tmp", "w") as fh:
+                json.dump(r, fh)
+            os.replace(res_path + ".tmp", res_path)
+        else:
+            self._failed[key] = r  # failures are remembered for this runner only (a fixed binary retries)
+        with self._lock:
+            self.n_run += 1
+            self.cpu_seconds += dt
+            self._durations.setdefault(kind, []).append(dt)
+        return _unpack(r)
+
+    def expected(self, kind):
+        d = self._durations.get(kind) or [x for v in self._durations.values() for x in v]
+        return float(np.mean(d[-20:])) if d else 2.0
+
+    def run_many(self, jobs, label=None):
+        """Run ``jobs`` = list of (test, state) (each expanded over the study's seeds); returns, per job,
+        a list of results (one per seed), in order. Cached runs return at once."""
+        tasks = []
+        for i, (test, st) in enumerate(jobs):
+            seeds = self.study.seeds or [None]
+            for sd in seeds:
+                v = self.test_vars(test, st, sd)
+                tasks.append((i, test.kind, v, self.key(test.kind, v)))
+        # deduplicate identical runs
+        uniq = {}
+        for _, kind, v, k in tasks:
+            uniq.setdefault(k, (kind, v))
+        todo = [k for k in uniq if k not in self._failed
+                and not os.path.exists(os.path.join(self.cache_dir, k, "result.json"))]
+        results = {}
+        t0 = time.time()
+        done = [0]
+        n_todo = len(todo)
+        label = label or self.phase
+
+        def show(final=False):
+            if not self.progress or n_todo == 0:
+                return
+            el = time.time() - t0
+            left_runs = n_todo - done[0]
+            est = sum(self.expected(uniq[k][0]) for k in todo[done[0]:]) / self.jobs if left_runs else 0.0
+            if done[0] > 0 and left_runs:
+                rate = el / done[0]
+                est = 0.5 * est + 0.5 * rate * left_runs
+            msg = f"[{label}] runs {done[0]}/{n_todo} (j={self.jobs}), elapsed {_hms(el)}, ~{_hms(est)} left"
+            if sys.stderr.isatty():
+                sys.stderr.write("\r" + msg.ljust(90) + ("\n" if final else ""))
+                sys.stderr.flush()
+            elif final or done[0] % max(1, n_todo // 4) == 0:
+                print(msg, file=sys.stderr, flush=True)
+
+        show()
+        with cf.ThreadPoolExecutor(max_workers=self.jobs) as ex:
+            futs = {ex.submit(self._run_one, uniq[k][0], uniq[k][1], k): k for k in todo}
+            for f in cf.as_completed(futs):
+                results[futs[f]] = f.result()
+                done[0] += 1
+                show(done[0] == n_todo)
+        for k in uniq:
+            if k not in results:
+                results[k] = self._run_one(uniq[k][0], uniq[k][1], k)
+        out = [[] for _ in jobs]
+        for i, _, _, k in tasks:
+            out[i].append(results[k])
+        return out
+
+    def clear(self):
+        shutil.rmtree(self.cache_dir, ignore_errors=True)
+
+
+def _unpack(r):
+    if r.get("ok"):
+        r = dict(r)
+        r["curve"] = {k: np.asarray(v, float) for k, v in r["curve"].items()}
+    return r
+
+
+def _numeric(x):
+    try:
+        si(x)
+        return True
+    except ValueError:
+        return False
+
+
+def _q(s):
+    s = str(s)
+    return s if s and all(c.isalnum() or c in "-_./=:+" for c in s) else "'" + s.replace("'", "'\\''") + "'"
+
+
+def _hms(t):
+    t = int(round(max(t, 0)))
+    return f"{t // 60:d}:{t % 60:02d}" if t < 3600 else f"{t // 3600:d}:{t % 3600 // 60:02d}:{t % 60:02d}"
