@@ -4,7 +4,8 @@
 set -euo pipefail
 pkgs=(cmake make g++ pkg-config libeigen3-dev libfmt-dev libspdlog-dev libyaml-cpp-dev libhdf5-dev
       libgtest-dev libgmock-dev libbenchmark-dev
-      python3 python3-numpy python3-matplotlib python3-yaml python3-h5py)
+      python3 python3-numpy python3-matplotlib python3-yaml python3-h5py
+      python3-ase python3-mdanalysis python3-vtk9 python3-lammps lammps)  # readers of tests/decks/test_formats.py
 missing=()
 for p in "${pkgs[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

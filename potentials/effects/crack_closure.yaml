@@ -12,7 +12,7 @@ parameters:
   - name: fraction
     description: fraction of the bonded pairs that are open microcracks
     default: 0.2
-    off: 0.0
+    off_value: 0.0
     range: [0.02, 0.6]
     log: true
     unit: ""

@@ -12,7 +12,7 @@ parameters:
   - name: fill_strength
     description: factor F on the strengths of the bonds in the flaw
     default: 0.2
-    off: 0.0
+    off_value: 0.0
     range: [0.01, 1.0]
     log: true
     unit: ""

@@ -12,7 +12,7 @@ parameters:
   - name: mu
     description: platen-specimen friction coefficient
     default: 0.3
-    off: 0.0
+    off_value: 0.0
     range: [0.0, 1.0]
     log: false
     unit: ""

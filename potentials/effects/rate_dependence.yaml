@@ -11,7 +11,7 @@ parameters:
   - name: c
     description: strength increase per e-fold of the bond strain rate above RATE0
     default: 0.05
-    off: 0.0
+    off_value: 0.0
     range: [0.005, 0.5]
     log: true
     unit: ""

@@ -13,7 +13,7 @@ parameters:
   - name: mu_r
     description: rolling-resistance coefficient MU_R (limit moment MU_R Rbar Fn)
     default: 0.1
-    off: 0.0
+    off_value: 0.0
     range: [0.01, 1.0]
     log: true
     unit: ""

@@ -12,7 +12,7 @@ parameters:
   - name: weibull_shape
     description: Weibull shape (modulus) M of the tensile and shear bond strengths; smaller = wider spread
     default: 5.0
-    off: 12.0          # coefficient of variation 0.10: the base model's normal spread of std/mean = 0.1
+    off_value: 12.0          # coefficient of variation 0.10: the base model's normal spread of std/mean = 0.1
     range: [1.5, 20.0]
     log: true
     unit: ""

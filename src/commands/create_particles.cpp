@@ -1,6 +1,6 @@
 // create_particles: PFC-style specimen genesis in a region, plus single particles and lattices.
 //
-//   create_particles TYPE region ID radius uniform RMIN RMAX density RHO porosity N seed S
+//   create_particles TYPE region ID radius uniform RMIN RMAX density RHO porosity N seed S [overlaps remove|keep]
 //   create_particles TYPE region ID radius constant R density RHO porosity N seed S
 //   create_particles TYPE single X Y Z radius R density RHO
 //   create_particles TYPE lattice square|hex|sc|fcc SPACING [region ID] radius R density RHO
@@ -19,6 +19,8 @@
 //  4. the last stage stops when the mean overlap (over overlapping pairs and particles poking
 //     out of the region) is below 0.2 % of the mean radius, when it stops falling (by 1 % per
 //     500 iterations: the packing is jammed and keeps finite overlaps), or after 20000 iterations.
+//  5. (default `overlaps remove`) radii shrink by the residual overlaps so that the specimen starts
+//     free of locked-in stress (see remove_overlaps); `overlaps keep` leaves them.
 // Particles that already exist are ignored by the genesis.
 // It is serial and uses std::mt19937_64 with its own [0,1) conversion (core/random.hpp), so a
 // seed gives the same specimen bit for bit for a given build.
@@ -496,19 +498,77 @@ void add_all(Simulation& sim, int type, const std::vector<double>& x, const std:
 
 // ------------------------------------------------------------------ the three styles
 
+// Locked-in stress removal: with rock-like stiffnesses (35 GPa) even a 0.2 % residual overlap holds
+// tens of MPa in the specimen before loading. Each radius is reduced by half the largest overlap with
+// a neighbour (so every pair ends touching at most) and by its poke out of the region, which leaves
+// a stress-free packing whose contacts touch at zero force (PFC reaches the same by cycling to a
+// low isotropic stress). Returns the largest relative reduction.
+double remove_overlaps(int dim, const Region& reg, const std::vector<double>& x, const std::vector<double>& y,
+                       const std::vector<double>& z, std::vector<double>& r) {
+  const size_t n = r.size();
+  double rmax = 0, lo[3] = {1e300, 1e300, 1e300}, hi[3] = {-1e300, -1e300, -1e300};
+  const std::vector<double>* X[3] = {&x, &y, &z};
+  for (size_t i = 0; i < n; ++i) {
+    rmax = std::max(rmax, r[i]);
+    for (int d = 0; d < dim; ++d) { lo[d] = std::min(lo[d], (*X[d])[i]); hi[d] = std::max(hi[d], (*X[d])[i]); }
+  }
+  const double cell = 2 * rmax * 1.0001;
+  int nc[3] = {1, 1, 1};
+  for (int d = 0; d < dim; ++d) nc[d] = std::max(1, static_cast<int>((hi[d] - lo[d]) / cell) + 1);
+  auto cell_of = [&](size_t i, int* c) {
+    for (int d = 0; d < 3; ++d) c[d] = d < dim ? std::min(nc[d] - 1, static_cast<int>(((*X[d])[i] - lo[d]) / cell)) : 0;
+  };
+  std::vector<int> head(static_cast<size_t>(nc[0]) * nc[1] * nc[2], -1), next(n, -1);
+  for (size_t i = n; i-- > 0;) {
+    int c[3];
+    cell_of(i, c);
+    size_t id = (static_cast<size_t>(c[2]) * nc[1] + c[1]) * nc[0] + c[0];
+    next[i] = head[id];
+    head[id] = static_cast<int>(i);
+  }
+  std::vector<double> cut(n, 0.0);
+  for (size_t i = 0; i < n; ++i) {
+    int c[3];
+    cell_of(i, c);
+    for (int dz = dim == 3 ? -1 : 0; dz <= (dim == 3 ? 1 : 0); ++dz)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) {
+          int e[3] = {c[0] + dx, c[1] + dy, c[2] + dz};
+          if (e[0] < 0 || e[1] < 0 || e[2] < 0 || e[0] >= nc[0] || e[1] >= nc[1] || e[2] >= nc[2]) continue;
+          for (int j = head[(static_cast<size_t>(e[2]) * nc[1] + e[1]) * nc[0] + e[0]]; j >= 0; j = next[j]) {
+            if (static_cast<size_t>(j) == i) continue;
+            double ddx = x[j] - x[i], ddy = y[j] - y[i], ddz = dim == 3 ? z[j] - z[i] : 0.0;
+            double ov = r[i] + r[j] - std::sqrt(ddx * ddx + ddy * ddy + ddz * ddz);
+            if (ov > 0) cut[i] = std::max(cut[i], 0.5 * ov);
+          }
+        }
+    double pen = reg.distance(x[i], y[i], dim == 3 ? z[i] : 0.0) + r[i];
+    if (pen > 0) cut[i] = std::max(cut[i], pen);
+  }
+  double worst = 0;
+  for (size_t i = 0; i < n; ++i) {
+    if (cut[i] <= 0) continue;
+    // A hair more than the overlap, so that rounding cannot leave a touching pair pressed.
+    double c = cut[i] * (1 + 1e-9) + 1e-15 * r[i];
+    worst = std::max(worst, c / r[i]);
+    r[i] -= c;
+  }
+  return worst;
+}
+
 void create_in_region(Simulation& sim, const Command& c, Args& a, int type) {
   const int dim = sim.domain.dimension;
   size_t rpos = a.pos();
   const Region& reg = sim.region(c, rpos);
   a.word("region ID");
-  bool have_r = false, have_rho = false, have_n = false, have_seed = false;
+  bool have_r = false, have_rho = false, have_n = false, have_seed = false, keep_overlaps = false;
   RadiusSpec rs;
   double rho = 0, porosity = 0;
   size_t npos = 0;
   long long seed = 0;
   while (!a.done()) {
     size_t kpos = a.pos();
-    std::string kw = a.keyword({"radius", "density", "porosity", "seed"});
+    std::string kw = a.keyword({"radius", "density", "porosity", "seed", "overlaps"});
     auto once = [&](bool& seen) {
       if (seen) a.fail_at(kpos, "keyword '" + kw + "' given twice");
       seen = true;
@@ -521,6 +581,7 @@ void create_in_region(Simulation& sim, const Command& c, Args& a, int type) {
       porosity = a.number("porosity", Quantity::None);
       if (!(porosity > 0 && porosity < 1)) a.fail_at(npos, fmt::format("porosity = {:g} must be in (0, 1)", porosity));
     } else if (kw == "seed") { once(have_seed); seed = a.integer("seed", Check::Positive); }
+    else if (kw == "overlaps") keep_overlaps = a.choice("overlaps", {"remove", "keep"}) == "keep";
   }
   const char* syntax = "create_particles TYPE region ID radius uniform RMIN RMAX density RHO porosity N seed S";
   if (!have_r) c.fail(fmt::format("missing `radius ...` ({})", syntax));
@@ -583,11 +644,20 @@ void create_in_region(Simulation& sim, const Command& c, Args& a, int type) {
                                 porosity, dim == 2 ? "disks" : "spheres", reg.id, 100 * g.mean_overlap,
                                 100 * kRejectOverlap, g.iterations, std::ceil(guess * 100) / 100));
   }
+  std::string unlocked;
+  if (!keep_overlaps) {
+    double worst = remove_overlaps(dim, reg, g.x, g.y, g.z, radius);
+    double s2 = 0;
+    for (double r : radius) s2 += solid_measure(r, dim);
+    achieved = 1.0 - s2 / measure;
+    unlocked = fmt::format("; overlaps removed (radii reduced by at most {:.2f}%), final porosity {:.4f}", 100 * worst,
+                           achieved);
+  }
   add_all(sim, type, g.x, g.y, g.z, radius, rho);
   sim.message(fmt::format("create_particles: {} particles in region '{}': porosity {:.4f} (target {:g}{}), mean "
-                          "overlap {:.3f}% of the mean radius (max {:.2f}%), {} iterations",
-                          radius.size(), reg.id, achieved, porosity, sampled ? ", region area sampled" : "",
-                          100 * g.mean_overlap, 100 * g.max_overlap, g.iterations));
+                          "overlap {:.3f}% of the mean radius (max {:.2f}%), {} iterations{}",
+                          radius.size(), reg.id, 1.0 - sum / measure, porosity, sampled ? ", region area sampled" : "",
+                          100 * g.mean_overlap, 100 * g.max_overlap, g.iterations, unlocked));
 }
 
 void create_single(Simulation& sim, const Command& c, Args& a, int type) {

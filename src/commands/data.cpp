@@ -126,8 +126,15 @@ void cmd_read_data(Simulation& sim, const Command& c) {
       section_comment = comment;
       break;
     }
+    // Leading numbers, then the keyword ("2 atom types", "0 1 xlo xhi", "0 0 0 xy xz yz").
+    size_t nn = 0;
+    while (nn < w.size() && (std::isdigit(static_cast<unsigned char>(w[nn][0])) || w[nn][0] == '-' ||
+                             w[nn][0] == '+' || w[nn][0] == '.'))
+      ++nn;
     std::string key;
-    for (size_t k = 1; k < w.size(); ++k) key += (k > 1 ? " " : "") + w[k];
+    for (size_t k = nn; k < w.size(); ++k) key += (k > nn ? " " : "") + w[k];
+    const size_t want = key == "xlo xhi" || key == "ylo yhi" || key == "zlo zhi" ? 2 : key == "xy xz yz" ? 3 : 1;
+    if (nn != want) r.fail(fmt::format("header line '{}' needs {} number{}", strip_comment(line), want, want > 1 ? "s" : ""));
     if (key == "atoms") natoms = r.integer(w[0], "atom count");
     else if (key == "atom types") ntypes = r.integer(w[0], "atom type count");
     else if (key == "bonds") nbonds = r.integer(w[0], "bond count");
@@ -250,12 +257,18 @@ void cmd_read_data(Simulation& sim, const Command& c) {
   for (size_t k = 1; k < sorted.size(); ++k)
     if (sorted[k].id == sorted[k - 1].id)
       throw InputError(fmt::format("read_data: {}:{}: atom-ID {} appears twice", path, sorted[k].line, sorted[k].id));
+  bool warned_image = false;
   for (const AtomRow& ar : atoms) {
     double x[3];
     for (int d = 0; d < 3; ++d) {
       x[d] = ar.x[d];
       if (dom.periodic[d] && d < dim) x[d] += static_cast<double>(ar.img[d]) * (hi[d] - lo[d]);
-      else if (d < dim && (ar.x[d] < lo[d] || ar.x[d] > hi[d]))
+      else if (ar.img[d] != 0 && !warned_image) {
+        warned_image = true;  // LAMMPS resets them too
+        sim.message(fmt::format("WARNING: read_data: non-zero image flags in the non-periodic {} direction are "
+                                "ignored (declare `boundary` before read_data)", char('x' + d)));
+      }
+      if (d < dim && !(dom.periodic[d]) && (ar.x[d] < lo[d] || ar.x[d] > hi[d]))
         throw InputError(fmt::format("read_data: {}:{}: atom {} is outside the box in {} ({} not in [{}, {}])", path,
                                      ar.line, ar.id, char('x' + d), ar.x[d], lo[d], hi[d]));
     }
@@ -349,10 +362,10 @@ void cmd_write_data(Simulation& sim, const Command& c) {
     }
     if (dim == 2) w[2] = 0;
     if (hybrid)
-      std::fprintf(fp, "%lld %d %.17g %.17g %.17g %.17g %.17g 0 %lld %lld %lld\n", static_cast<long long>(p.tag[i]),
+      std::fprintf(fp, "%lld %d %.17g %.17g %.17g %.17g %.15g 0 %lld %lld %lld\n", static_cast<long long>(p.tag[i]),
                    p.type[i], w[0], w[1], w[2], 2 * r, rho, img[0], img[1], img[2]);
     else
-      std::fprintf(fp, "%lld %d %.17g %.17g %.17g %.17g %.17g %lld %lld %lld\n", static_cast<long long>(p.tag[i]),
+      std::fprintf(fp, "%lld %d %.17g %.15g %.17g %.17g %.17g %lld %lld %lld\n", static_cast<long long>(p.tag[i]),
                    p.type[i], 2 * r, rho, w[0], w[1], w[2], img[0], img[1], img[2]);
   }
   std::fprintf(fp, "\nVelocities\n\n");

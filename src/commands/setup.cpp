@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 
 #include "core/simulation.hpp"
+#include "input/input.hpp"
 
 namespace cleave {
 namespace {
@@ -26,7 +27,7 @@ void cmd_dimension(Simulation& sim, const Command& c) {
   a.expect_end();
   if (sim.domain.exists) c.fail("dimension must be set before create_box");
   sim.domain.dimension = static_cast<int>(d);
-  if (d == 2) sim.domain.periodic[2] = true;
+  sim.domain.periodic[2] = d == 2;  // 2D: z is periodic (LAMMPS's rule); 3D starts non-periodic
 }
 
 void cmd_thickness(Simulation& sim, const Command& c) {
@@ -41,8 +42,13 @@ void cmd_boundary(Simulation& sim, const Command& c) {
   Args a(c);
   if (c.args.size() != 3)
     c.fail(fmt::format("needs 3 values, one each for x, y and z (p periodic, f fixed), got {}", c.args.size()));
+  if (sim.domain.exists) c.fail("boundary must be set before create_box");
   for (int d = 0; d < 3; ++d) {
-    std::string b = a.choice("boundary", {"p", "f", "s", "m", "fs", "fm"});
+    const Token& t = a.peek();
+    if (t.text == "s" || t.text == "m" || t.text == "fs" || t.text == "fm")
+      c.fail_at(a.pos(), "shrink-wrapped boundary '" + t.text + "' is not supported: use f (fixed; the loading "
+                         "platens are fix wall_move) or p (periodic)");
+    std::string b = a.choice("boundary", {"p", "f"});
     sim.domain.periodic[d] = b == "p";
   }
   a.expect_end();
@@ -135,6 +141,7 @@ void cmd_group(Simulation& sim, const Command& c) {
 
 void cmd_timestep(Simulation& sim, const Command& c) {
   Args a(c);
+  sim.setup_valid = false;
   if (a.accept("auto")) {
     double s = a.done() ? 0.8 : a.number("safety factor", Quantity::None, Check::Positive);
     if (s > 1.0) a.fail(fmt::format("safety factor {} must be at most 1", s));
@@ -175,9 +182,12 @@ void cmd_processors(Simulation& sim, const Command& c) {
 }
 
 // error "TEXT": stop the deck with `ERROR: file:line: TEXT` (for decks that check their own variables).
-void cmd_error(Simulation&, const Command& c) {
+// Like print, the text is substituted even when quoted, so `error 'res must be quick or full, not ${res}'`
+// inside an if names the value.
+void cmd_error(Simulation& sim, const Command& c) {
   std::string text;
   for (auto& t : c.args) text += (text.empty() ? "" : " ") + t.text;
+  if (sim.input && text.find('$') != std::string::npos) text = sim.input->substitute_text(text, c.loc);
   throw InputError(c.loc, text.empty() ? "error command" : text);
 }
 

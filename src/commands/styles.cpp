@@ -54,6 +54,7 @@ bool valid_id(const std::string& s) {
 }
 
 void cmd_contact_style(Simulation& sim, const Command& c) {
+  sim.setup_valid = false;
   Args a(c, 1);
   if (c.args.empty()) c.fail("missing contact style name");
   StyleArgs sa{sim, c, a, "", "", ""};
@@ -85,6 +86,7 @@ void cmd_contact_style(Simulation& sim, const Command& c) {
 }
 
 void cmd_bond_style(Simulation& sim, const Command& c) {
+  sim.setup_valid = false;
   Args a(c, 1);
   if (c.args.empty()) c.fail("missing bond style name");
   // After read_restart the bonds exist: the bond style declared again takes over their saved state.
@@ -108,6 +110,7 @@ void cmd_bond_style(Simulation& sim, const Command& c) {
 }
 
 void cmd_create_bonds(Simulation& sim, const Command& c) {
+  sim.setup_valid = false;
   Args a(c);
   if (!sim.bond_style) c.fail("bond_style must be set before create_bonds");
   uint32_t bit = sim.group_bit(c, 0);
@@ -144,10 +147,11 @@ void cmd_create_bonds(Simulation& sim, const Command& c) {
   size_t made = sim.bonds.size() - before;
   double coord = p.size() ? 2.0 * made / p.size() : 0;
   sim.message(fmt::format("Created {} bonds (installation gap {:.4g} m, {:.3f} bonds per particle)", made, gap, coord));
-  if (made == 0) c.fail("no bonds created (is the installation gap too small for the packing?)");
+  if (made == 0 && before == 0) c.fail("no bonds created (is the installation gap too small for the packing?)");
 }
 
 void cmd_fix(Simulation& sim, const Command& c) {
+  sim.setup_valid = false;
   if (c.args.size() < 3) c.fail("expected: fix ID GROUP STYLE args...");
   std::string id = c.args[0].text;
   if (!valid_id(id)) c.fail_at(0, "fix ID '" + id + "' must be letters, digits, '_' or '-'");
@@ -178,6 +182,7 @@ void cmd_fix(Simulation& sim, const Command& c) {
 }
 
 void cmd_unfix(Simulation& sim, const Command& c) {
+  sim.setup_valid = false;
   Args a(c);
   std::string id = a.word("fix ID");
   a.expect_end();
@@ -298,7 +303,12 @@ void cmd_thermo_style(Simulation& sim, const Command& c) {
                 std::find(names.begin(), names.end(), col) != names.end();
       if (!ok) c.fail_at(k, "unknown thermo keyword '" + col + "'" + did_you_mean(col, names));
       if (col.rfind("f_", 0) == 0 || col.rfind("c_", 0) == 0) {
-        std::string body = col.substr(2, col.find('[') == std::string::npos ? std::string::npos : col.find('[') - 2);
+        auto lb = col.find('[');
+        if (lb != std::string::npos) {
+          auto idx = col.back() == ']' ? parse_int(col.substr(lb + 1, col.size() - lb - 2)) : std::nullopt;
+          if (!idx || *idx < 1) c.fail_at(k, "bad index in '" + col + "' (expected f_ID[N] with N >= 1)");
+        }
+        std::string body = col.substr(2, lb == std::string::npos ? std::string::npos : lb - 2);
         bool found = false;
         if (col[0] == 'f') found = sim.find_fix(body) != nullptr;
         else for (auto& cp : sim.computes) found |= cp->id == body;

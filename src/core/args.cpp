@@ -33,7 +33,8 @@ std::string Args::choice(const char* what, std::initializer_list<const char*> op
 }
 
 void check_value(const Command& cmd, size_t i, const char* what, double v, Check c) {
-  if (!std::isfinite(v)) cmd.fail_at(i, fmt::format("{} must be a finite number", what));
+  if (!std::isfinite(v))
+    cmd.fail_at(i, fmt::format("{} = {} must be a finite number", what, std::isnan(v) ? "NaN" : v > 0 ? "inf" : "-inf"));
   switch (c) {
     case Check::Positive:
       if (!(v > 0)) cmd.fail_at(i, fmt::format("{} = {} must be positive", what, v));
@@ -125,7 +126,9 @@ std::vector<std::string> close_names(std::string_view s, const std::vector<std::
   for (const auto& c : candidates) {
     size_t d = edit_distance(s, c);
     bool prefix = s.size() >= 3 && c.find(s) != std::string::npos;
-    if (d <= limit || prefix) scored.emplace_back(prefix ? 0 : d, c);
+    // The other way round: 'specimen' for a region called 'spec', 'nve_fix' for 'nve'.
+    bool within = c.size() >= 3 && s.find(c) != std::string_view::npos;
+    if (d <= limit || prefix || within) scored.emplace_back(prefix ? 0 : within ? std::min<size_t>(d, 1) : d, c);
   }
   std::stable_sort(scored.begin(), scored.end(), [](auto& x, auto& y) { return x.first < y.first; });
   std::vector<std::string> out;

@@ -1,5 +1,6 @@
 #include "core/cli.hpp"
 
+#include <cctype>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -75,7 +76,11 @@ int cli_main(const std::vector<std::string>& args) {
       } else if (a == "-var" || a == "-v") {
         std::string name = need("a variable name");
         std::vector<std::string> vals;
-        while (i + 1 < args.size() && args[i + 1].rfind("-", 0) != 0) vals.push_back(args[++i]);
+        // Values run to the next option; "-1" or "-.5" are values, not options.
+        auto is_option = [](const std::string& s) {
+          return s.size() > 1 && s[0] == '-' && !(std::isdigit(static_cast<unsigned char>(s[1])) || s[1] == '.');
+        };
+        while (i + 1 < args.size() && !is_option(args[i + 1])) vals.push_back(args[++i]);
         if (vals.empty()) { std::fprintf(stderr, "ERROR: -var %s needs at least one value\n", name.c_str()); return 1; }
         vars.emplace_back(name, vals);
       } else {

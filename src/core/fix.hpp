@@ -31,6 +31,9 @@ class Fix {
   virtual void unpack_restart(const std::vector<double>& buf) {}
   // Particle positions this fix prescribes (move, wall) are integrated here, not by nve.
   virtual bool integrates() const { return false; }
+  // The largest normal stiffness (N/m) this fix can put on one particle of its group, e.g. a wall's
+  // kn; `timestep auto` counts it like one more contact of every particle in the group. 0: none.
+  virtual double contact_stiffness(const Simulation&) const { return 0.0; }
 
   std::string id, group, style;
   uint32_t groupbit = 1;

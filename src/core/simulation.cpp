@@ -168,6 +168,7 @@ uint32_t Simulation::group_bit(const Command& cmd, size_t i) const {
 }
 
 void Simulation::particles_changed() {
+  setup_valid = false;
   bonds.refresh_indices(particles);
   neighbor.invalidate();
 }
@@ -237,6 +238,16 @@ double Simulation::critical_timestep() const {
       kt[i] += kn; kt[j] += kn;
       kr[i] += krot + kn * p.radius[i] * p.radius[i]; kr[j] += krot + kn * p.radius[j] * p.radius[j];
     }
+  }
+  // Walls (and other fixes that push particles with a spring) count as one more contact.
+  for (const auto& f : fixes) {
+    double kw = f->contact_stiffness(*this);
+    if (!(kw > 0)) continue;
+    for (size_t i = 0; i < n; ++i)
+      if (p.mask[i] & f->groupbit) {
+        kt[i] += kw;
+        kr[i] += kw * p.radius[i] * p.radius[i];
+      }
   }
   double dtmin = 1e300;
   for (size_t i = 0; i < n; ++i) {

@@ -134,6 +134,7 @@ class Simulation : public InputHost {
   RestartPending restart_pending;   // set by read_restart, taken by cmd_fix / cmd_bond_style / cmd_contact_style
   bool progress = true;      // progress line on screen for long runs
   bool check_numerics = true;
+  bool setup_valid = false;  // a run has set up with the current styles (else `run N pre no` sets up anyway)
   double energy_check_tol = -1;  // >0: warn when the energy balance drifts by more than this fraction
   int nthreads = 1;
 

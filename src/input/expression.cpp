@@ -50,7 +50,9 @@ struct GroupFnInfo {
 const std::vector<GroupFnInfo>& group_functions() {
   static const std::vector<GroupFnInfo> fns = {
       {"count", {}},
+      {"mass", {}},
       {"xcm", {"x", "y", "z"}},
+      {"vcm", {"x", "y", "z"}},
       {"bound", {"xmin", "xmax", "ymin", "ymax", "zmin", "zmax"}},
   };
   return fns;

@@ -132,6 +132,10 @@ Command Input::parse_line(const std::string& line, const SourceLoc& loc) {
   return parse_text(line, 0, loc, true, nullptr);
 }
 
+std::string Input::substitute_text(const std::string& text, const SourceLoc& loc) {
+  return substitute(text, -1, loc, false).text;
+}
+
 void Input::run_file(const std::string& path) {
   Frame f;
   f.name = path;

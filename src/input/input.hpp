@@ -49,6 +49,9 @@ class Input {
   double evaluate(std::string_view expr);
   // Split one logical line into a Command (exposed for tests). Substitution uses the current variables.
   Command parse_line(const std::string& line, const SourceLoc& loc);
+  // $x, ${name} and $(expr) substituted everywhere in `text`, quotes or not (what `print` does with
+  // its text; engine commands that take a message, such as `error`, use it too).
+  std::string substitute_text(const std::string& text, const SourceLoc& loc);
 
  private:
   struct Frame;

@@ -120,7 +120,8 @@ void Simulation::run(int64_t nsteps, bool pre) {
   run_start = step;
   run_stop = step + nsteps;
   run_steps = nsteps;
-  if (pre) setup_run();
+  if (pre || !setup_valid) setup_run();
+  setup_valid = true;
   thermo->header(*this);
   thermo->row(*this);
   for (auto& d : dumps)

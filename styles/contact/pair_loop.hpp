@@ -125,11 +125,13 @@ void pair_loop(Simulation& sim, const Kernel& law) {
       }
 
       // Shear spring: rotate the stored force onto the current tangent plane (keeping its size),
-      // add the increment, cap by Coulomb.
+      // add the increment, cap by Coulomb. At the set-up evaluation the geometry is the one the
+      // force was last rotated to, so it is used as stored (a restarted run then recomputes the
+      // very same forces, bit for bit) unless the particles were moved between runs.
       double sx = h[0], sy = h[1], sz = D2 ? 0.0 : h[2];
       const double s2 = sx * sx + sy * sy + sz * sz;
-      if (s2 > 0.0) {
-        const double sn = sx * nx + sy * ny + sz * nz;
+      const double sn = sx * nx + sy * ny + sz * nz;
+      if (s2 > 0.0 && (update || sn * sn > 1e-24 * s2)) {
         sx -= sn * nx; sy -= sn * ny; sz -= sn * nz;
         const double p2 = sx * sx + sy * sy + sz * sz;
         if (p2 > 0.0) {

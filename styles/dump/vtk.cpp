@@ -2,8 +2,8 @@
 // file per snapshot, plus a ParaView series file (FILE.pvd, rewritten after every snapshot) that
 // lists them with their times. Docs: docs/dump.md.
 //
-// Points are the particles of the group sorted by id, at their unwrapped positions (as integrated,
-// so bonds across a periodic boundary are drawn short); each is also a vertex cell. Point data: id
+// Points are the particles of the group sorted by id, at their unwrapped positions (as integrated;
+// a bond made across a periodic boundary is drawn across the box); each is also a vertex cell. Point data: id
 // (Int64), type (Int32), radius, mass, velocity, force, omega, displacement (since creation).
 // `bonds yes` (the default) adds every intact bond with both ends in the group as a line cell.
 // `cracks yes` writes the cracks so far to FILE_*_cracks.vtp (one point and vertex per crack, point

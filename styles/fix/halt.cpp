@@ -8,6 +8,7 @@
 //   error hard (default): stop with an error;   soft: end this run, later `run` commands are skipped;
 //   continue: end this run, later runs go on (unfix the halt or change the condition first).
 //   message yes (default) prints one line naming the value that triggered the halt.
+// Check steps are energy tally steps (econtact, ewall, ebalance, ... are current there).
 #include <cmath>
 
 #include <fmt/format.h>
@@ -80,6 +81,12 @@ class FixHalt : public Fix {
     } else if (attr_[0] == 'f' && attr_[1] == '_') {
       if (!sim.find_fix(ref_)) throw InputError(fmt::format("fix halt {}: unknown fix '{}'", id, ref_));
     }
+  }
+
+  // The stored energies are computed only at tally steps: make every check step one, so that a
+  // condition on them (and the last thermo row of a halted run) sees current values.
+  void initial_integrate(Simulation& sim) override {
+    if ((sim.step + 1) % every_ == 0) sim.energy.tally = true;
   }
 
   void end_of_step(Simulation& sim) override {

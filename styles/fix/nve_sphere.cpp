@@ -88,24 +88,20 @@ class FixNVESphere : public Fix {
     auto& p = sim.particles;
     const double dth = 0.5 * sim.dt;
     const bool d2 = sim.domain.dimension == 2;
+    double* fd = damped_ ? p.add_peratom(name_, 6).data() : nullptr;
     double edamp = 0;
-    if (damped_) {
-      damping_forces(sim);
-      const double* fd = sim.particles.add_peratom(name_, 6).data();
-      for (size_t i = 0; i < p.size(); ++i) {
-        if (!selected(p, i)) continue;
-        const double* g = fd + 6 * i;
-        edamp -= dth * (g[0] * p.vx[i] + g[1] * p.vy[i] + g[2] * p.vz[i] + g[3] * p.wx[i] + g[4] * p.wy[i] +
-                        g[5] * p.wz[i]);
-      }
-    }
-    const double* fd = damped_ ? sim.particles.add_peratom(name_, 6).data() : nullptr;
     for (size_t i = 0; i < p.size(); ++i) {
-      if (!selected(p, i)) continue;
+      if (!selected(p, i)) {
+        if (fd) for (int k = 0; k < 6; ++k) fd[6 * i + k] = 0;
+        continue;
+      }
       const double im = dth / p.mass[i], ii = dth / p.inertia[i];
       double fx = p.fx[i], fy = p.fy[i], fz = p.fz[i], tx = p.tx[i], ty = p.ty[i], tz = p.tz[i];
-      if (fd) {
-        const double* g = fd + 6 * i;
+      if (fd) {  // new damping forces from these forces and the half-step velocities, then their work
+        double* g = fd + 6 * i;
+        damping_force(p, i, d2, g);
+        edamp -= dth * (g[0] * p.vx[i] + g[1] * p.vy[i] + g[2] * p.vz[i] + g[3] * p.wx[i] + g[4] * p.wy[i] +
+                        g[5] * p.wz[i]);
         fx += g[0]; fy += g[1]; fz += g[2]; tx += g[3]; ty += g[4]; tz += g[5];
       }
       p.vx[i] += im * fx;
@@ -125,21 +121,28 @@ class FixNVESphere : public Fix {
     return (p.mask[i] & groupbit) && !(p.mask[i] & skip_) && p.mass[i] > 0;
   }
 
-  // Fd from the current forces and velocities (the half-step velocities inside a step).
+  // Fd of particle i from its current force and velocity (the half-step velocity inside a step).
+  void damping_force(const Particles& p, size_t i, bool d2, double* g) const {
+    const double gm = gamma_ * p.mass[i], gi = gamma_ * p.inertia[i];
+    g[0] = -alpha_ * std::abs(p.fx[i]) * sgn(p.vx[i]) - gm * p.vx[i];
+    g[1] = -alpha_ * std::abs(p.fy[i]) * sgn(p.vy[i]) - gm * p.vy[i];
+    g[5] = -alpha_ * std::abs(p.tz[i]) * sgn(p.wz[i]) - gi * p.wz[i];
+    if (d2) {
+      g[2] = g[3] = g[4] = 0;
+    } else {
+      g[2] = -alpha_ * std::abs(p.fz[i]) * sgn(p.vz[i]) - gm * p.vz[i];
+      g[3] = -alpha_ * std::abs(p.tx[i]) * sgn(p.wx[i]) - gi * p.wx[i];
+      g[4] = -alpha_ * std::abs(p.ty[i]) * sgn(p.wy[i]) - gi * p.wy[i];
+    }
+  }
+
   void damping_forces(Simulation& sim) {
     auto& p = sim.particles;
     double* fd = p.add_peratom(name_, 6).data();
     const bool d2 = sim.domain.dimension == 2;
     for (size_t i = 0; i < p.size(); ++i) {
-      double* g = fd + 6 * i;
-      if (!selected(p, i)) {
-        for (int k = 0; k < 6; ++k) g[k] = 0;
-        continue;
-      }
-      const double f[6] = {p.fx[i], p.fy[i], d2 ? 0.0 : p.fz[i], d2 ? 0.0 : p.tx[i], d2 ? 0.0 : p.ty[i], p.tz[i]};
-      const double v[6] = {p.vx[i], p.vy[i], d2 ? 0.0 : p.vz[i], d2 ? 0.0 : p.wx[i], d2 ? 0.0 : p.wy[i], p.wz[i]};
-      const double gm = gamma_ * p.mass[i], gi = gamma_ * p.inertia[i];
-      for (int k = 0; k < 6; ++k) g[k] = -alpha_ * std::abs(f[k]) * sgn(v[k]) - (k < 3 ? gm : gi) * v[k];
+      if (selected(p, i)) damping_force(p, i, d2, fd + 6 * i);
+      else for (int k = 0; k < 6; ++k) fd[6 * i + k] = 0;
     }
   }
 

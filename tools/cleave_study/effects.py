@@ -8,10 +8,12 @@ An effect file (see docs/howto_effect.md) declares::
     parameters:                         # one or more
       - name: mu_r                      # used as {mu_r} in the hooks
         default: 0.1                    # start / probe value of diagnose and calibrate
-        off: 0.0                        # the value at which the effect does nothing (optional)
+        off_value: 0.0                  # the value at which the effect does nothing (optional)
         range: [0.01, 0.5]              # bounds of the fit
         log: true                       # fit in log space
         fit: true                       # false: held at the default (not identifiable from strength data)
+        probes: [0.05, 0.4]             # optional: the screening values of diagnose (default: 35 % and
+                                        # 80 % of the way from `off` (or the bound nearest it) to the far bound)
         unit: ""                        # text for reports
     hooks:                              # deck variables of the templates that switch it on
       contact_extra: "rolling {mu_r}"   # a `*_extra` hook is appended (several effects: joined with spaces)
@@ -51,12 +53,16 @@ class Param:
             self.default = si(d.get("default", 0.5 * (self.lo + self.hi)), f"{effect}.{self.name}.default")
         except (KeyError, TypeError) as e:
             raise EffectError(f"effect {effect}: parameter entry {d!r} needs name, range [lo, hi] ({e})")
-        self.off = None if d.get("off") is None else si(d["off"], f"{effect}.{self.name}.off")
+        if "off" in d or False in d:
+            raise EffectError(f"effect {effect}: parameter {self.name}: write `off_value:` (YAML reads a bare "
+                              "`off:` key as the boolean false)")
+        self.off = None if d.get("off_value") is None else si(d["off_value"], f"{effect}.{self.name}.off_value")
         self.log = bool(d.get("log", False))
         self.unit = str(d.get("unit", ""))
         self.description = str(d.get("description", ""))
         self.identifiable_hint = d.get("identifiable")
         self.fit = bool(d.get("fit", True))  # false: held at its default by diagnose and calibrate
+        self.probes = [si(x, f"{effect}.{self.name}.probes") for x in (d.get("probes") or [])]
         if not self.lo < self.hi:
             raise EffectError(f"effect {effect}: parameter {self.name}: range must be [lo, hi] with lo < hi")
         if self.log and self.lo <= 0:
@@ -64,8 +70,33 @@ class Param:
         if not self.lo <= self.default <= self.hi:
             raise EffectError(f"effect {effect}: parameter {self.name}: default {self.default} outside its range")
 
+    def z_off(self):
+        """Normalised coordinate of the `off_value` (clipped to the range; the bound nearest the default when
+        no `off` is given)."""
+        if self.off is None:
+            return 0.0
+        return min(max(to_unit(self.off, self.lo, self.hi, self.log) if (self.off > 0 or not self.log) else -1.0,
+                       0.0), 1.0)
+
+    def active_end(self):
+        """The bound on the other side of the range from `off`: 1.0 or 0.0 (normalised)."""
+        return 1.0 if self.z_off() < 0.5 else 0.0
+
+    def u_to_value(self, u):
+        """u in [0, 1]: the fraction of the way from `off` to the far bound (normalised coordinates)."""
+        z0, z1 = self.z_off(), self.active_end()
+        return from_unit(z0 + u * (z1 - z0), self.lo, self.hi, self.log)
+
+    def value_to_u(self, v):
+        z0, z1 = self.z_off(), self.active_end()
+        z = to_unit(min(max(v, self.lo), self.hi), self.lo, self.hi, self.log)
+        return (z - z0) / (z1 - z0) if z1 != z0 else 0.0
+
+    def probe_values(self):
+        return list(self.probes) if self.probes else [self.u_to_value(0.35), self.u_to_value(0.8)]
+
     def as_dict(self):
-        return {"name": self.name, "default": self.default, "off": self.off, "range": [self.lo, self.hi],
+        return {"name": self.name, "default": self.default, "off_value": self.off, "range": [self.lo, self.hi],
                 "log": self.log, "unit": self.unit}
 
 

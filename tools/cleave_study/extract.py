@@ -19,8 +19,10 @@ peak_strain        strain at the peak (%)
 E_t50, E_s50       tangent modulus at 50 % of the peak, secant modulus to 50 % (GPa)
 poisson            Poisson's ratio over 40-60 % of the peak (curves with a lateral strain only)
 cc_ratio           sigma_cc / sigma_c, end of crack closure (stage 1, concave start)
-ci_ratio           sigma_ci / sigma_c, crack initiation (stage 2 ends; from the curve's linearity,
-                   not a crack count, since a lab curve has none)
+ci_ratio           sigma_ci / sigma_c, crack initiation (stage 2 ends): when the measured curve has a
+                   crack (acoustic-emission) count, the stress at which 5 % of the cracks formed up to the
+                   peak have formed (the simulated curve uses its ntensile + nshear); else the first
+                   departure from linearity of the curve
 cd_ratio           sigma_cd / sigma_c, crack damage (stage 3 ends; volumetric-strain reversal with a
                    lateral strain, else E_t < E_linear / 2)
 post_peak_drop     (sigma_c - sigma_end) / sigma_c (stage 5)
@@ -74,16 +76,20 @@ def smooth(y, k):
     return (c[hi] - c[lo]) / (hi - lo)
 
 
-def prepare(strain, stress, lateral=None, smoothing=5, seat_fraction=0.01):
-    """Prepared curve (module doc): dict with strain, stress and (optional) lateral arrays."""
+def prepare(strain, stress, lateral=None, smoothing=5, seat_fraction=0.01, cracks=None):
+    """Prepared curve (module doc): dict with strain, stress and (optional) lateral and crack-count arrays."""
     e = np.asarray(strain, float)
     s = np.asarray(stress, float)
     lat = None if lateral is None else np.asarray(lateral, float)
+    cr = None if cracks is None else np.asarray(cracks, float)
     ok = np.isfinite(e) & np.isfinite(s)
     if lat is not None:
         ok &= np.isfinite(lat)
+    if cr is not None:
+        ok &= np.isfinite(cr)
     e, s = e[ok], s[ok]
     lat = None if lat is None else lat[ok]
+    cr = None if cr is None else cr[ok]
     if len(e) < 3:
         raise ValueError("a curve needs at least 3 finite rows")
     pk = float(np.max(s))
@@ -92,10 +98,12 @@ def prepare(strain, stress, lateral=None, smoothing=5, seat_fraction=0.01):
     e, s = e[i0:] - e[i0], s[i0:]
     if lat is not None:
         lat = lat[i0:] - lat[i0]
+    if cr is not None:
+        cr = cr[i0:]
     s = smooth(s, smoothing)
     if lat is not None:
         lat = smooth(lat, smoothing)
-    return {"strain": e, "stress": s, "lateral": lat}
+    return {"strain": e, "stress": s, "lateral": lat, "cracks": cr}
 
 
 def _post80(e, s):
@@ -112,13 +120,16 @@ def _post80(e, s):
     return (e80 - ec) / ec
 
 
-def ucs_observables(curve):
+CRACK_FRACTION = 0.05
+
+
+def ucs_observables(curve, crack_fraction=CRACK_FRACTION):
     """Observables (report units) of a prepared uniaxial curve, and the stages dict for plots."""
-    e, s, lat = curve["strain"], curve["stress"], curve.get("lateral")
+    e, s, lat, cr = curve["strain"], curve["stress"], curve.get("lateral"), curve.get("cracks")
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         try:
-            r = ob.stages(e, s, lateral=lat, cracks=None, dimension=2)
+            r = ob.stages(e, s, lateral=lat, cracks=cr, dimension=2, crack_fraction=crack_fraction)
         except (ValueError, FloatingPointError, np.linalg.LinAlgError) as ex:
             return {k: math.nan for k in UCS_OBS}, {"error": str(ex)}
     sc = r["sigma_c"]
@@ -143,10 +154,26 @@ def observables(kind, curve):
     return ucs_observables(curve) if kind == "ucs" else brazilian_observables(curve)
 
 
-def sim_curve(result, smoothing=5, seat_fraction=0.01):
+def uses_lateral(test):
+    """Whether the lateral strain enters the extraction of a test (for its measured and its simulated
+    curve alike): when the measured curve has one and the specimen has no flaw (side gauges on a flawed
+    specimen measure the opening of the flaw, not the Poisson effect)."""
+    return test.curve is not None and test.curve.get("lateral") is not None and test.flaw is None
+
+
+def uses_cracks(test):
+    """Whether crack counts enter the extraction (sigma_ci from the count, as acoustic emission gives it):
+    when the measured curve has a `cracks` column."""
+    return test.curve is not None and test.curve.get("cracks") is not None
+
+
+def sim_curve(result, smoothing=5, seat_fraction=0.01, lateral=True, cracks=False):
     c = result["curve"]
-    lat = c.get("v_lateral")
-    return prepare(c["v_strain"], c["v_stress"], lat, smoothing, seat_fraction)
+    lat = c.get("v_lateral") if lateral else None
+    cr = None
+    if cracks:
+        cr = c["ntensile"] + c["nshear"] if "ntensile" in c and "nshear" in c else c.get("nbroken")
+    return prepare(c["v_strain"], c["v_stress"], lat, smoothing, seat_fraction, cr)
 
 
 def measured_observables(test, smoothing=5, seat_fraction=0.01):
@@ -155,8 +182,9 @@ def measured_observables(test, smoothing=5, seat_fraction=0.01):
     curve = None
     stages = None
     if test.curve is not None:
-        curve = prepare(test.curve["strain"], test.curve["stress"], test.curve.get("lateral"), smoothing,
-                        seat_fraction)
+        curve = prepare(test.curve["strain"], test.curve["stress"],
+                        test.curve.get("lateral") if uses_lateral(test) else None, smoothing, seat_fraction,
+                        test.curve.get("cracks"))
         o, stages = observables(test.kind, curve)
         for k, v in o.items():
             if math.isfinite(v):
@@ -169,3 +197,47 @@ def measured_observables(test, smoothing=5, seat_fraction=0.01):
     for k, (v, sd) in test.scalars.items():
         out[k] = (v, sd, "result")
     return out, curve, stages
+
+
+def noise_level(curve_raw_stress, smoothing=5):
+    """Relative high-frequency noise of a raw stress record: RMS of (raw - moving average) / the moving
+    average over the rows above 10 % of the peak, corrected for the average's own share."""
+    s = np.asarray(curve_raw_stress, float)
+    s = s[np.isfinite(s)]
+    k = max(int(smoothing), 3)
+    if len(s) < 2 * k:
+        return 0.0
+    m = smooth(s, k)
+    sel = m > 0.1 * np.max(m)
+    if sel.sum() < k:
+        return 0.0
+    rel = (s[sel] - m[sel]) / m[sel]
+    return float(np.sqrt(np.mean(rel ** 2) / max(1e-9, 1 - 1.0 / k)))
+
+
+def bootstrap_uncertainty(test, smoothing=5, seat_fraction=0.01, n=16, seed=12345):
+    """Standard deviation of each observable extracted from a measured curve, by re-extracting it from the
+    smoothed record perturbed with noise of the record's own level (:func:`noise_level`), ``n`` times:
+    how much the stage detection and the moduli move with the measurement noise. {} without a curve."""
+    if test.curve is None or test.kind != "ucs" or n <= 1:
+        return {}
+    c = test.curve
+    lev = noise_level(c["stress"], smoothing)
+    if lev <= 1e-4:
+        return {}
+    base = smooth(np.asarray(c["stress"], float), max(int(smoothing), 3))
+    rng = np.random.default_rng(seed)
+    vals = []
+    for _ in range(n):
+        s = base * (1.0 + lev * rng.standard_normal(len(base)))
+        cur = prepare(c["strain"], s, c.get("lateral") if uses_lateral(test) else None, smoothing, seat_fraction,
+                      c.get("cracks"))
+        o, _ = ucs_observables(cur)
+        vals.append(o)
+    out = {}
+    for k in vals[0]:
+        v = np.array([x[k] for x in vals], float)
+        v = v[np.isfinite(v)]
+        if len(v) >= 3:
+            out[k] = float(np.std(v, ddof=1))
+    return out

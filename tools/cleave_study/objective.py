@@ -2,11 +2,13 @@
 
 For every test t and every observable o that the measurement gives (its curve, its results),
 
-    r_to = (sim_to - meas_to) / u_to,       u_to = max(std_to, rel_o * |meas_to|, abs_o)
+    r_to = (sim_to - meas_to) / u_to,       u_to^2 = max(std_to, rel_o * |meas_to|, abs_o)^2 + b_to^2
 
-the residual normalised by the measurement's uncertainty (its `std` when the manifest gives one) and by a
-relative and an absolute floor per observable (below: how well a single small DEM specimen can be expected
-to reproduce it, and the resolution of the extraction). The overall error is the weighted RMS
+the residual normalised by the measurement's uncertainty: its `std` when the manifest gives one, a relative
+and an absolute floor per observable (below: how well a single small DEM specimen can be expected to
+reproduce it, and the resolution of the extraction) and, for an observable extracted from a measured curve,
+b_to, the scatter of the extraction under the curve's own noise (extract.bootstrap_uncertainty: the record
+re-extracted 16 times with noise of its estimated level; a clean record gives b = 0). The overall error is the weighted RMS
 
     error = sqrt( sum_to w_o r_to^2 / sum_to w_o )
 
@@ -26,13 +28,13 @@ PENALTY = 10.0
 # observable -> (relative floor, absolute floor in the observable's unit)
 FLOORS = {
     "peak_strength": (0.03, 0.1), "tensile_strength": (0.03, 0.05), "peak_strain": (0.05, 0.005),
-    "E_t50": (0.04, 0.05), "E_s50": (0.05, 0.05), "E_sc": (0.05, 0.05), "poisson": (0.10, 0.02),
-    "cc_ratio": (0.0, 0.05), "ci_ratio": (0.0, 0.05), "cd_ratio": (0.0, 0.05),
+    "E_t50": (0.05, 0.05), "E_s50": (0.05, 0.05), "E_sc": (0.05, 0.05), "poisson": (0.10, 0.02),
+    "cc_ratio": (0.0, 0.10), "ci_ratio": (0.0, 0.10), "cd_ratio": (0.0, 0.10),
     "post_peak_drop": (0.0, 0.10), "post80_strain": (0.0, 0.10),
 }
 WEIGHTS = {
     "peak_strength": 1.0, "tensile_strength": 1.0, "E_t50": 1.0, "E_s50": 0.5, "E_sc": 0.5,
-    "peak_strain": 0.5, "poisson": 0.5, "cc_ratio": 0.5, "ci_ratio": 0.5, "cd_ratio": 0.5,
+    "peak_strain": 0.5, "poisson": 0.5, "cc_ratio": 0.25, "ci_ratio": 0.25, "cd_ratio": 0.25,
     "post_peak_drop": 0.25, "post80_strain": 0.25,
 }
 
@@ -49,6 +51,7 @@ class Objective:
             rel, ab = self.floors.get(k, (0.05, 0.0))
             self.floors[k] = (float(v.get("rel", rel)), float(v.get("abs", ab)))
         only = cfg.get("observables")
+        self.bootstrap = int(cfg.get("bootstrap", 16))
         self.tests = study.tests
         self.measured = {}
         self.curves = {}
@@ -56,6 +59,7 @@ class Objective:
         self.entries = []  # (test_id, obs, meas, u, w)
         for t in self.tests:
             m, curve, st = extract.measured_observables(t, self.smoothing, self.seat_fraction)
+            boot = extract.bootstrap_uncertainty(t, self.smoothing, self.seat_fraction, self.bootstrap)
             self.measured[t.id] = m
             self.curves[t.id] = curve
             self.stages[t.id] = st
@@ -67,22 +71,25 @@ class Objective:
                     continue
                 rel, ab = self.floors.get(o, (0.05, 0.0))
                 u = max(sd or 0.0, rel * abs(v), ab)
+                if _src == "curve" and o in boot:
+                    u = math.sqrt(u * u + boot[o] ** 2)
                 self.entries.append((t.id, o, v, u, w))
         if not self.entries:
             raise ValueError("the measurements give no observable to compare")
         self.wsum = sum(e[4] for e in self.entries)
         self.sqrtw = np.sqrt(np.array([e[4] for e in self.entries]) / self.wsum)
 
-    def sim_observables(self, results_per_test):
+    def sim_observables(self, results_per_test, tests=None):
         """{test_id: {obs: value}} from run results (per test, a list over seeds: observables averaged)."""
         out = {}
-        for t, results in zip(self.tests, results_per_test):
+        for t, results in zip(tests or self.tests, results_per_test):
             vals = []
             for r in results:
                 if not r.get("ok"):
                     continue
                 try:
-                    c = extract.sim_curve(r, self.smoothing, self.seat_fraction)
+                    c = extract.sim_curve(r, self.smoothing, self.seat_fraction, extract.uses_lateral(t),
+                                          extract.uses_cracks(t))
                     o, _ = extract.observables(t.kind, c)
                     vals.append(o)
                 except ValueError:

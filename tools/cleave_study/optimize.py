@@ -115,7 +115,7 @@ def jacobian(ev, space, z, rw, h=0.08, label="jacobian", cols=None):
         zz[j] += hj
         pts.append(space.to_state(zz))
         steps.append(hj)
-    out = ev.evaluate(pts, label)
+    out = ev.evaluate(pts, label) if pts else []
     J = np.zeros((len(rw), len(z)))
     extra = []
     for k, j in enumerate(cols):
@@ -125,63 +125,141 @@ def jacobian(ev, space, z, rw, h=0.08, label="jacobian", cols=None):
     return J, extra
 
 
+class LM:
+    """One Levenberg-Marquardt fit advanced step by step, so that the trial points of several fits (and the
+    two damping levels tried per step) go to the pool in one batch. See the module doc."""
+
+    def __init__(self, ev, space, z0, r0, J0, h=0.08, max_step=0.3, tol=0.01, label="fit", log=None, trials=1):
+        self.ev, self.space, self.h, self.max_step, self.tol, self.label = ev, space, h, max_step, tol, label
+        self.log = log or (lambda m: None)
+        self.trials = max(1, int(trials))
+        self.fr = FitResult()
+        self.z = np.asarray(z0, float).copy()
+        self.r, self.sim, self.res = r0
+        self.rw = ev.obj.weighted(self.r)
+        self.err = float(np.linalg.norm(self.rw))
+        self.J = J0.copy()
+        self.lam = 1e-2
+        self.fails = 0
+        self.small = 0
+        self.it = 0
+        self.done = len(self.z) == 0
+        self._pending = []
+        self._save()
+
+    def _save(self):
+        f = self.fr
+        f.z, f.r, f.error, f.sim, f.results, f.J = self.z.copy(), self.r, self.err, self.sim, self.res, self.J
+        f.history.append((f.evals, self.err))
+
+    def propose(self):
+        """Trial states of the next step ([] when done)."""
+        if self.done:
+            return []
+        self._pending = []
+        lams = [self.lam * (8.0 ** k) for k in range(self.trials)]
+        for lam in lams:
+            dz = _solve(self.J, self.rw, self.z, lam, self.max_step)
+            if np.max(np.abs(dz)) < 2e-3:
+                continue
+            if any(np.allclose(dz, p[0], atol=1e-4) for p in self._pending):
+                continue
+            self._pending.append((dz, lam))
+        if not self._pending:
+            self.log(f"  {self.label}: step below 0.002 in every coordinate, stop")
+            self.done = True
+            return []
+        return [self.space.to_state(self.z + dz) for dz, _ in self._pending]
+
+    def update(self, outs):
+        """Take the evaluations of the proposed states."""
+        self.it += 1
+        self.fr.evals += len(outs)
+        best = None
+        for (dz, lam), out in zip(self._pending, outs):
+            rt = out[0]
+            rwt = self.ev.obj.weighted(rt)
+            errt = float(np.linalg.norm(rwt))
+            # Broyden update from the current point along each trial step
+            self.J = self.J + np.outer((rwt - self.rw) - self.J @ dz, dz) / float(dz @ dz)
+            if best is None or errt < best[0]:
+                best = (errt, dz, lam, out, rwt)
+        errt, dz, lam, out, rwt = best
+        self.log(f"  {self.label}: iteration {self.it}: error {errt:.3f} (was {self.err:.3f})")
+        if errt < self.err:
+            rel = (self.err - errt) / self.err
+            self.z = self.z + dz
+            self.r, self.sim, self.res = out
+            self.rw, self.err = rwt, errt
+            self.lam = max(lam / 3, 1e-4)
+            self.fails = 0
+            self.small = self.small + 1 if rel < self.tol else 0
+            if self.small >= 2:
+                self.done = True
+        else:
+            self.lam = self.lam * 8.0 ** self.trials
+            self.fails += 1
+            if self.fails >= 3:
+                self.done = True
+        self._save()
+
+    def result(self):
+        return self.fr
+
+    def predicted(self):
+        """Error the linear model predicts after the next step (no run)."""
+        if len(self.z) == 0:
+            return self.err
+        dz = _solve(self.J, self.rw, self.z, self.lam, self.max_step)
+        return float(np.linalg.norm(self.rw + self.J @ dz))
+
+    def last_gain(self):
+        """Relative fall of the error over the last iteration."""
+        h = self.fr.history
+        return (h[-2][1] - h[-1][1]) / h[-2][1] if len(h) >= 2 and h[-2][1] > 0 else 0.0
+
+
+def run_lms(ev, lms, max_iter, label="fit", prune=None):
+    """Advance several LM fits together, one batch of trial points per iteration. ``prune(lms, iteration)``
+    may mark fits as done between iterations (to spend the runs on the promising ones)."""
+    for it in range(max_iter):
+        if prune is not None and it > 0:
+            prune(lms, it)
+        props = [(lm, lm.propose()) for lm in lms if not lm.done]
+        props = [(lm, p) for lm, p in props if p]
+        if not props:
+            break
+        states = [st for _, p in props for st in p]
+        outs = ev.evaluate(states, f"{label}: iteration {max(lm.it for lm, _ in props) + 1}")
+        k = 0
+        for lm, p in props:
+            lm.update(outs[k:k + len(p)])
+            k += len(p)
+    return [lm.result() for lm in lms]
+
+
 def levenberg_marquardt(ev, space, z0, r0=None, J0=None, max_iter=5, h=0.08, max_step=0.3, tol=0.01,
-                        label="fit", log=None):
+                        label="fit", log=None, trials=2):
     """Minimise the error over the coordinates of ``space`` from z0 (see module doc). Returns a FitResult
     (best point seen, its residuals and the final Jacobian)."""
-    log = log or (lambda m: None)
-    fr = FitResult()
     z = np.asarray(z0, float).copy()
+    evals = 0
     if r0 is None:
-        r, sim, res = ev.evaluate([space.to_state(z)], f"{label}: start")[0]
-        fr.evals += 1
-    else:
-        r, sim, res = r0
-    rw = ev.obj.weighted(r)
-    err = float(np.linalg.norm(rw))
-    fr.z, fr.r, fr.error, fr.sim, fr.results = z.copy(), r, err, sim, res
-    fr.history.append((fr.evals, err))
+        r0 = ev.evaluate([space.to_state(z)], f"{label}: start")[0]
+        evals += 1
+    rw = ev.obj.weighted(r0[0])
     if len(z) == 0:
+        fr = FitResult()
+        fr.z, fr.r, fr.error, fr.sim, fr.results = z, r0[0], float(np.linalg.norm(rw)), r0[1], r0[2]
+        fr.J = np.zeros((len(rw), 0))
         return fr
     if J0 is None:
-        J, _ = jacobian(ev, space, z, rw, h, f"{label}: sensitivities")
-        fr.evals += len(z)
-    else:
-        J = J0.copy()
-    lam = 1e-2
-    fails = 0
-    small = 0
-    for it in range(max_iter):
-        dz = _solve(J, rw, z, lam, max_step)
-        if np.max(np.abs(dz)) < 2e-3:
-            log(f"  {label}: step below 0.002 in every coordinate, stop")
-            break
-        zt = z + dz
-        rt, simt, rest = ev.evaluate([space.to_state(zt)], f"{label}: iteration {it + 1}")[0]
-        fr.evals += 1
-        rwt = ev.obj.weighted(rt)
-        errt = float(np.linalg.norm(rwt))
-        # Broyden update with the new information
-        J = J + np.outer((rwt - rw) - J @ dz, dz) / float(dz @ dz)
-        log(f"  {label}: iteration {it + 1}: error {errt:.3f} (was {err:.3f}), lambda {lam:.2g}")
-        if errt < err:
-            rel = (err - errt) / err
-            z, r, rw, err, sim, res = zt, rt, rwt, errt, simt, rest
-            lam = max(lam / 3, 1e-4)
-            fails = 0
-            fr.z, fr.r, fr.error, fr.sim, fr.results = z.copy(), r, err, sim, res
-            small = small + 1 if rel < tol else 0
-            if small >= 2:
-                break
-        else:
-            lam *= 4
-            fails += 1
-            if fails == 2 and it < max_iter - 1:
-                J, _ = jacobian(ev, space, z, rw, h, f"{label}: sensitivities again")
-                fr.evals += len(z)
-                fails = 0
-        fr.history.append((fr.evals, fr.error))
-    fr.J = J
+        J0, _ = jacobian(ev, space, z, rw, h, f"{label}: sensitivities")
+        evals += len(z)
+    lm = LM(ev, space, z, r0, J0, h, max_step, tol, label, log, trials)
+    run_lms(ev, [lm], max_iter, label)
+    fr = lm.result()
+    fr.evals += evals
     return fr
 
 

@@ -160,12 +160,19 @@ class Runner:
         with open(os.path.join(d, "cmd.txt"), "w") as fh:
             fh.write(" ".join(_q(c) for c in cmd) + "\n")
         t0 = time.time()
-        try:
-            p = subprocess.run(cmd, cwd=d, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
-                               timeout=self.timeout)
-            rc, err = p.returncode, (p.stderr or "") + (p.stdout or "")
-        except subprocess.TimeoutExpired:
-            rc, err = -1, f"timed out after {self.timeout} s"
+        for attempt in range(60):
+            try:
+                t0 = time.time()
+                p = subprocess.run(cmd, cwd=d, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                                   timeout=self.timeout)
+                rc, err = p.returncode, (p.stderr or "") + (p.stdout or "")
+                break
+            except subprocess.TimeoutExpired:
+                rc, err = -1, f"timed out after {self.timeout} s"
+                break
+            except OSError as ex:  # the binary is being rebuilt (text file busy, permission denied, missing)
+                rc, err = -2, f"cannot start {self.binary}: {ex}"
+                time.sleep(5)
         dt = time.time() - t0
         r = {"ok": False, "error": None, "time": dt, "key": key, "kind": kind}
         if rc != 0:

@@ -10,6 +10,7 @@ A **measurement manifest** lists lab tests::
         flaw: none                                  # or {angle_deg: 45, length_mm: 15, width_mm: 1}
         loading: {strain_rate_per_s: 1.0e-5}        # optional
         curve: ucs_intact.csv                       # optional: axial_strain, axial_stress_MPa[, lateral_strain]
+                                                    #   [, cracks (cumulative acoustic-emission / crack count)]
         results:                                    # optional scalars, each a number or {value, std}
           peak_strength_MPa: {value: 80.43, std: 2.0}
           E_GPa: {value: 5.02, std: 0.3}
@@ -200,19 +201,25 @@ def read_curve(path, where=""):
     out = {"strain": col["axial_strain"], "stress": col["axial_stress_MPa"] * 1e6}
     if "lateral_strain" in col and np.isfinite(col["lateral_strain"]).any():
         out["lateral"] = col["lateral_strain"]
+    for name in ("cracks", "ae_count"):
+        if name in col and np.isfinite(col[name]).any():
+            out["cracks"] = col[name]
     return out
 
 
-def write_curve(path, strain, stress_pa, lateral=None, header=None):
+def write_curve(path, strain, stress_pa, lateral=None, header=None, cracks=None):
     with open(path, "w") as fh:
         if header:
             for h in header.splitlines():
                 fh.write(f"# {h}\n")
-        fh.write("axial_strain,axial_stress_MPa" + (",lateral_strain" if lateral is not None else "") + "\n")
+        fh.write("axial_strain,axial_stress_MPa" + (",lateral_strain" if lateral is not None else "")
+                 + (",cracks" if cracks is not None else "") + "\n")
         for i in range(len(strain)):
             row = f"{strain[i]:.7g},{stress_pa[i] / 1e6:.6g}"
             if lateral is not None:
                 row += f",{lateral[i]:.7g}"
+            if cracks is not None:
+                row += f",{cracks[i]:.0f}"
             fh.write(row + "\n")
 
 

@@ -61,9 +61,13 @@ def make_synthetic(outdir, tests, study_doc, truth, noise=0.02, seed=1, binary=N
         if want_curve:
             f = f"{t.id}.csv"
             lat = np.asarray(c["v_lateral"]) if "v_lateral" in c and t.kind == "ucs" else None
-            write_curve(os.path.join(outdir, f), strain, noisy, lat,
+            cr = None
+            if spec.get("cracks", True) and t.kind == "ucs" and "ntensile" in c:
+                cr = np.asarray(c["ntensile"]) + np.asarray(c["nshear"])
+            write_curve(os.path.join(outdir, f), strain, noisy, lat, cracks=cr,
                         header=f"synthetic measurement ({name}): cleave run with {describe_truth(truth)}, "
-                               f"{noise * 100:g} % noise on the stresses; lateral strain expansion positive")
+                               f"{noise * 100:g} % noise on the stresses; lateral strain expansion positive; cracks = "
+                               f"cumulative crack count (as acoustic emission)")
             e["curve"] = f
         results = {}
         for nm in spec.get("results") or ([] if want_curve else (["tensile_strength_MPa"] if t.kind == "brazilian"

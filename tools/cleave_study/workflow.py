@@ -11,7 +11,7 @@ import numpy as np
 from . import effects as fx
 from . import extract
 from .objective import Evaluator, Objective
-from .optimize import Space, jacobian, levenberg_marquardt, uncertainty
+from .optimize import LM, Space, jacobian, levenberg_marquardt, run_lms, uncertainty
 from .runner import Runner, state
 from .study import LabTest, Study
 
@@ -112,6 +112,21 @@ def _bounded_ls_with_amplitude(J, rw, zb, delta, a_hi, n_grid=41):
     return best
 
 
+def _interp_delta(u, us, deltas):
+    """Residual change at u by piecewise-linear interpolation through (0, 0) and the probes (extrapolated
+    with the last segment beyond the last probe)."""
+    pts = sorted(zip([0.0] + list(us), [np.zeros_like(deltas[0])] + list(deltas)), key=lambda x: x[0])
+    xs = [p[0] for p in pts]
+    for k in range(1, len(pts)):
+        if u <= xs[k] or k == len(pts) - 1:
+            x0, d0 = pts[k - 1]
+            x1, d1 = pts[k]
+            if x1 == x0:
+                return d1
+            return d0 + (u - x0) / (x1 - x0) * (d1 - d0)
+    return pts[-1][1]
+
+
 def _fixes(obj, r_before, r_after, top=4):
     """The observables (test/obs) whose |residual| fell most: what an effect fixes."""
     out = []
@@ -136,156 +151,187 @@ def _residual_summary(obj, r, top=6, threshold=2.0):
     return out
 
 
+def base_jacobian(sess, base, bspace):
+    """Fresh finite-difference Jacobian of the base parameters at the calibrated point (the start of every
+    effect's fit)."""
+    rw_b = sess.obj.weighted(base["r"])
+    if bspace is None:
+        return np.zeros((len(rw_b), 0)), np.zeros(0)
+    zb = bspace.to_z(base["state"])
+    sess.runner.phase = "base sensitivities"
+    Jb, _ = jacobian(sess.ev, bspace, zb, rw_b, sess.h, "base sensitivities")
+    return Jb, zb
+
+
+def prepare_fits(sess, base, Jb, zb, groups, probe_u=0.6, trials=1):
+    """For each group of effects: switch them on at their probe values (the first fitted parameter `probe_u`
+    of the way from off to its far bound, or its first `probes:` value; the others at their defaults) on
+    the calibrated base, run it, take finite differences of every effect parameter there (all groups in two
+    batches), and set up an LM fit of the base and effect parameters. Returns, per group, a dict with
+    `probe` (record), `lm` (or None) and `failed` (text or None)."""
+    s = sess.study
+    states = []
+    for g in groups:
+        st = copy.deepcopy(base["state"])
+        for name in g:
+            eff = s.catalogue[name]
+            p0 = eff.fitted()[0]
+            vals = eff.defaults()
+            vals[p0.name] = p0.probes[0] if p0.probes else p0.u_to_value(probe_u)
+            st["effects"][name] = vals
+        states.append(st)
+    sess.runner.phase = "probes"
+    outs = sess.ev.evaluate(states, "probes") if states else []
+    res = []
+    nb = len(zb)
+    for g, st, out in zip(groups, states, outs):
+        rec = sess.record(st, out)
+        item = {"group": g, "probe": rec, "lm": None, "failed": None}
+        bad = [x.get("error") for r in rec["results"] for x in r if not x.get("ok")]
+        if bad:
+            item["failed"] = (bad[0] or "run failed")[:400]
+        else:
+            eparams = [ep for name in g for ep in _fitted_params(s.catalogue[name])]
+            space = Space(s, st, base=bool(s.free), effect_params=eparams)
+            z0 = space.to_z(st)
+            J0 = np.zeros((len(rec["r"]), len(z0)))
+            if nb:
+                J0[:, :nb] = Jb
+            item["lm"] = LM(sess.ev, space, z0, (rec["r"], rec["sim"], rec["results"]), J0, sess.h, sess.max_step,
+                            0.01, "fit " + "+".join(g), sess.log, trials=trials)
+        res.append(item)
+    fd = [(item["lm"], j) for item in res if item["lm"] is not None for j in range(nb, len(item["lm"].z))]
+    if fd:
+        sess.runner.phase = "effect sensitivities"
+        pts = []
+        for lm, j in fd:
+            zz = lm.z.copy()
+            hj = sess.h if zz[j] + sess.h <= 1 else -sess.h
+            zz[j] += hj
+            pts.append((lm.space.to_state(zz), hj))
+        outs = sess.ev.evaluate([p[0] for p in pts], "effect sensitivities")
+        for (lm, j), (st, hj), out in zip(fd, pts, outs):
+            lm.J[:, j] = (sess.obj.weighted(out[0]) - lm.rw) / hj
+    return res
+
+
+def _effect_column(p0, probe_rec, base_rec, obj, zp):
+    """Initial Jacobian column (per unit z) of an effect's first parameter: the secant from `off` (the base
+    model) to the probe."""
+    z_off = p0.z_off()
+    dz = zp - z_off
+    if abs(dz) < 1e-6:
+        dz = 1.0
+    return (obj.weighted(probe_rec["r"]) - obj.weighted(base_rec["r"])) / dz
+
+
 def diagnose(sess):
+    """Base calibration, then for every catalogued effect that is off: a probe run and a local fit of the
+    effect's parameters with the base ones (all effects' fits advanced together), ranked by the share of
+    the base-calibrated error they remove (docs/study.md)."""
     s = sess.study
     cfg = s.diagnose_cfg
-    refine_top = int(cfg.get("refine_top", 3))
-    refine_iter = int(cfg.get("refine_iter", 2))
+    refine_iter = int(cfg.get("fit_iter", 6))
+    keep_after = int(cfg.get("keep_after", 2))   # from this iteration on, stalled fits are stopped
     min_explained = float(cfg.get("min_explained", 0.5))
     significance = float(cfg.get("significance", 1.5))
+    probe_u = float(cfg.get("probe", 0.6))
+    fd_all = bool(cfg.get("fd_effect", True))
     sess.runner.phase = "base model"
     start = sess.evaluate(sess.start_state(), "base model")
     sess.log(f"base model: error {start['error']:.3f}")
     base, fr, bspace = calibrate_base(sess, start)
     sess.log(f"base calibrated: error {base['error']:.3f}  {fmt_state(base['state'])}")
-    Jb = fr.J if fr is not None else np.zeros((len(start['r']), 0))
-    zb = bspace.to_z(base["state"]) if bspace is not None else np.zeros(0)
-    rw_b = sess.obj.weighted(base["r"])
-    Eb = base["error"]
-    # --- screening probes
-    cands = []
-    skipped = []
+    Eb = max(base["error"], 1e-12)
+    Jb, zb = base_jacobian(sess, base, bspace)
+    # candidates
+    cands, skipped = [], []
     for name, eff in sorted(s.catalogue.items()):
         if name in s.effects_on:
             continue
         if not any(eff.applies_to(t) for t in s.tests):
-            skipped.append({"effect": name, "reason": "no test of the set can feel it (requires: "
-                            f"{eff.requires})"})
+            skipped.append({"effect": name, "reason": f"no test of the set can feel it (requires {eff.requires})"})
             continue
         if not eff.fitted():
             skipped.append({"effect": name, "reason": "no fitted parameter"})
             continue
         cands.append(eff)
-    sess.runner.phase = "screening"
-    probe_states = []
-    for eff in cands:
-        st = copy.deepcopy(base["state"])
-        st["effects"][eff.name] = eff.defaults()
-        probe_states.append(st)
-    probes = sess.ev.evaluate(probe_states, "screening") if probe_states else []
-    entries = {}
-    for eff, st, out in zip(cands, probe_states, probes):
-        prec = sess.record(st, out)
-        failed = [t.id for t, res in zip(s.tests, out[2]) if not any(x.get("ok") for x in res)]
-        e = {"effect": eff.name, "probe": prec, "failed_tests": failed}
-        if failed:
-            errs = [x.get("error") for res in out[2] for x in res if not x.get("ok")]
-            e["error_text"] = (errs[0] or "")[:400]
-            e["explained"] = 0.0
-            e["method"] = "failed"
-            e["best"] = prec
-            entries[eff.name] = e
-            sess.log(f"  {eff.name}: runs failed ({e['error_text'][:160]})")
-            continue
-        delta = sess.obj.weighted(prec["r"]) - rw_b
-        lo_a, hi_a, a_to_v = _amplitude_map(eff)
-        val, a, dz = _bounded_ls_with_amplitude(Jb, rw_b, zb, delta, hi_a)
-        pred = 1.0 - (val / Eb) ** 2 if Eb > 0 else 0.0
+    fits = prepare_fits(sess, base, Jb, zb, [[eff.name] for eff in cands], probe_u)
+    entries, lms = {}, []
+    for eff, item in zip(cands, fits):
+        rec = item["probe"]
         p0 = eff.fitted()[0]
-        e.update(delta=delta, amplitude=a, screen_value=a_to_v(a), screen_dz=dz, predicted=max(pred, 0.0),
-                 probe_explained=max(0.0, 1 - (prec["error"] / Eb) ** 2) if Eb > 0 else 0.0, p0=p0.name)
-        e["best"] = prec if prec["error"] < Eb else base
-        e["explained"] = max(e["predicted"], e["probe_explained"])
-        e["method"] = "screening"
+        e = {"effect": eff.name, "probe": rec, "p0": p0.name, "best": base, "explained": 0.0}
         entries[eff.name] = e
-        sess.log(f"  screening {eff.name}: probe error {prec['error']:.3f}, predicted explained {pred:.2f} "
-                 f"at {p0.name} = {e['screen_value']:.4g}")
-    # --- local fits of the most promising effects
-    order = sorted([e for e in entries.values() if e["method"] == "screening"], key=lambda e: -e["explained"])
-    to_refine = [e for e in order[:refine_top] if e["explained"] >= 0.05]
-    for e in to_refine:
-        eff = s.catalogue[e["effect"]]
-        sess.runner.phase = f"fit {eff.name}"
-        st0 = copy.deepcopy(base["state"])
-        vals = eff.defaults()
-        vals[e["p0"]] = e["screen_value"]
-        st0["effects"][eff.name] = vals
-        if bspace is not None:
-            zstart = np.clip(zb + e["screen_dz"], 0, 1)
-            st0["base"] = bspace.to_state(zstart)["base"]
-        eparams = _fitted_params(eff)
-        space = Space(s, st0, base=bool(s.free), effect_params=eparams)
-        z0 = space.to_z(st0)
-        first = sess.ev.evaluate([st0], f"fit {eff.name}: start")[0]
-        rw0 = sess.obj.weighted(first[0])
-        # initial Jacobian: base columns from the base calibration, the effect's first parameter from the
-        # screening probe (the residual change per unit of z), the others by finite differences
-        nb = len(zb)
-        J0 = np.zeros((len(rw0), len(z0)))
-        if nb:
-            J0[:, :nb] = Jb
-        p = eff.fitted()[0]
-        v = e["screen_value"]
-        _, _, _ = _amplitude_map(eff)
-        off = p.off if p.off is not None else 0.0
-        span = (p.default - off) if p.default != off else p.default
-        dv_dz = (v * (math.log(p.hi) - math.log(p.lo))) if p.log else (p.hi - p.lo)
-        J0[:, nb] = e["delta"] * dv_dz / span
-        if len(eparams) > 1:
-            Jx, _ = jacobian(sess.ev, space, z0, rw0, sess.h, f"fit {eff.name}: sensitivities",
-                             cols=range(nb + 1, len(z0)))
-            J0[:, nb + 1:] = Jx[:, nb + 1:]
-        fr2 = levenberg_marquardt(sess.ev, space, z0, r0=first, J0=J0, max_iter=refine_iter, h=sess.h,
-                                  max_step=sess.max_step, label=f"fit {eff.name}", log=sess.log)
-        rec = {"state": space.to_state(fr2.z), "r": fr2.r, "sim": fr2.sim, "results": fr2.results,
-               "error": fr2.error}
-        best = min([rec, e["probe"]], key=lambda x: x["error"])
-        if best["error"] < e["best"]["error"]:
-            e["best"] = best
-        e["explained"] = max(0.0, 1 - (e["best"]["error"] / Eb) ** 2) if Eb > 0 else 0.0
+        if item["failed"]:
+            e.update(error_text=item["failed"], method="failed")
+            sess.log(f"  {eff.name}: runs failed ({e['error_text'][:200]})")
+            continue
+        sess.log(f"  probe {eff.name} ({p0.name} = {rec['state']['effects'][eff.name][p0.name]:.4g}): "
+                 f"error {rec['error']:.3f}")
         e["method"] = "local fit"
-        e["J"] = fr2.J
-        e["space"] = space
-        e["z"] = fr2.z
-        unc, corr = uncertainty(fr2.J, fr2.error, space.coords, fr2.z, [x[4] for x in sess.obj.entries])
-        e["uncertainty"] = [u for u in unc if u["name"].startswith(eff.name + ".")]
-        sess.log(f"  {eff.name}: fitted error {e['best']['error']:.3f}, explained {e['explained']:.2f}")
+        e["space"] = item["lm"].space
+        lms.append((e, item["lm"]))
+    def prune(fits, it):
+        # after `keep_after` iterations, stop the fits that have stalled without beating the base model
+        # (error fell by less than 3 % over the last iteration and is not below 97 % of the base error) and
+        # the hopeless ones (still above 1.5 x the base error and falling by less than 15 %)
+        if it < keep_after:
+            return
+        for lm in fits:
+            if lm.done:
+                continue
+            g = lm.last_gain()
+            if (g < 0.03 and lm.err >= 0.97 * Eb) or (lm.err > 1.5 * Eb and g < 0.15):
+                lm.done = True
+                sess.log(f"  {lm.label}: stopped (error {lm.err:.3f}, last gain {100 * g:.0f} %)")
+
+    run_lms(sess.ev, [lm for _, lm in lms], refine_iter, "effect fits", prune)
+    for e, lm in lms:
+        f = lm.result()
+        rec = {"state": lm.space.to_state(f.z), "r": f.r, "sim": f.sim, "results": f.results, "error": f.error}
+        e["fit"] = rec
+        e["best"] = rec if rec["error"] < Eb else base
+        e["explained"] = max(0.0, 1 - (e["best"]["error"] / Eb) ** 2)
+        e["J"] = f.J
+        e["z"] = f.z
+        unc, _ = uncertainty(f.J, f.error, lm.space.coords, f.z, [x[4] for x in sess.obj.entries])
+        e["uncertainty"] = [u for u in unc if u["name"].startswith(e["effect"] + ".")]
+        e["fit_history"] = [round(h[1], 4) for h in f.history]
+        sess.log(f"  {e['effect']}: fitted error {rec['error']:.3f}, explained {e['explained']:.2f}")
     # --- ranking
     ranking = []
     for e in sorted(entries.values(), key=lambda x: -x["explained"]):
         eff = s.catalogue[e["effect"]]
-        params = dict(e["best"]["state"]["effects"].get(eff.name, eff.defaults())) if e["method"] != "screening" \
-            else {**eff.defaults(), e.get("p0", eff.params[0].name): e.get("screen_value", eff.params[0].default)}
+        st = e.get("fit", e["probe"])["state"]
+        params = dict(st["effects"].get(eff.name, eff.defaults()))
         item = {"effect": eff.name, "explained": round(float(e["explained"]), 4), "parameters": _round(params),
-                "method": e["method"], "error": round(float(e["best"]["error"]), 4)}
-        if e["method"] in ("local fit", "screening") and "best" in e:
-            item["fixes"] = _fixes(sess.obj, base["r"], e["best"]["r"]) if e["method"] == "local fit" else \
-                _fixes(sess.obj, base["r"], e["probe"]["r"])
-        if "uncertainty" in e:
+                "error": round(float(e.get("fit", e["probe"])["error"]), 4), "method": e["method"]}
+        item["probe_error"] = round(float(e["probe"]["error"]), 4)
+        if e["method"] == "local fit":
+            item["fixes"] = _fixes(sess.obj, base["r"], e["fit"]["r"])
+            item["base_parameters"] = _round(e["fit"]["state"]["base"])
             item["identifiable"] = {u["name"].split(".", 1)[1]: bool(u["rel_std"] < 0.1 and not u["at_bound"])
                                     for u in e["uncertainty"]}
             item["uncertainty"] = {u["name"].split(".", 1)[1]: {"rel_std": round(u["rel_std"], 3),
                                                                 "at_bound": u["at_bound"]} for u in e["uncertainty"]}
-        if e.get("failed_tests"):
+        if e["method"] == "failed":
             item["failed"] = e["error_text"]
         item["blamed"] = bool(e["explained"] >= min_explained and Eb >= significance)
         ranking.append(item)
     blamed = [x["effect"] for x in ranking if x["blamed"]]
     # --- can the leaders be told apart?
     ambiguous = []
-    fitted = [e for e in entries.values() if e["method"] == "local fit"]
-    fitted.sort(key=lambda x: -x["explained"])
+    fitted = sorted([e for e in entries.values() if e["method"] == "local fit"], key=lambda x: -x["explained"])
     if len(fitted) >= 2 and fitted[0]["explained"] >= 0.3:
         a, b = fitted[0], fitted[1]
-        close = b["explained"] >= 0.3 and (a["explained"] - b["explained"]) < float(cfg.get("ambiguity", 0.15))
-        if close:
+        if b["explained"] >= 0.3 and (a["explained"] - b["explained"]) < float(cfg.get("ambiguity", 0.15)):
             sess.runner.phase = "separating tests"
             sep = separating_tests(sess, a, b)
             ambiguous.append({"effects": [a["effect"], b["effect"]],
                               "explained": [round(a["explained"], 3), round(b["explained"], 3)],
-                              "note": (f"{a['effect']} and {b['effect']} explain about the same share of the error "
-                                       f"with the given tests: they cannot be told apart"), "separating_tests": sep})
-    # --- what is left
+                              "note": (f"{a['effect']} and {b['effect']} remove about the same share of the error "
+                                       "with the given tests: they cannot be told apart"), "separating_tests": sep})
     leader = ranking[0] if ranking else None
     left_rec = entries[leader["effect"]]["best"] if leader and leader["blamed"] else base
     unexplained = _residual_summary(sess.obj, left_rec["r"])
@@ -315,8 +361,8 @@ def separating_tests(sess, a, b):
     res = sess.runner.run_many(jobs, "separating tests")
     out = []
     for k, (spec, t) in enumerate(cands):
-        oa = sess.obj.sim_observables([res[2 * k]])[t.id]
-        ob_ = sess.obj.sim_observables([res[2 * k + 1]])[t.id]
+        oa = sess.obj.sim_observables([res[2 * k]], [t])[t.id]
+        ob_ = sess.obj.sim_observables([res[2 * k + 1]], [t])[t.id]
         diffs = {}
         for o in set(oa) & set(ob_):
             x, y = oa[o], ob_[o]
@@ -385,10 +431,18 @@ def si_var(study, name):
 
 
 def calibrate(sess, with_effects):
+    """Base calibration, then the effects added (at their probe values, the base as calibrated) and the base
+    and effect parameters fitted together. The first steps are those of diagnose's fit of the same effect
+    (so a diagnose in the same cache makes them free); the fit then goes on for `calibration: max_iter_effects`
+    iterations (default 10, two damping levels per step)."""
     s = sess.study
     for e in with_effects:
         if e not in s.catalogue:
             raise ValueError(f"unknown effect '{e}' (catalogue: {', '.join(sorted(s.catalogue))})")
+        if e in s.effects_on:
+            raise ValueError(f"effect '{e}' is already on in the study")
+        if not s.catalogue[e].fitted():
+            raise ValueError(f"effect '{e}' has no fitted parameter")
     history = []
     sess.runner.phase = "base model"
     start = sess.evaluate(sess.start_state(), "base model")
@@ -397,69 +451,40 @@ def calibrate(sess, with_effects):
     base, fr, bspace = calibrate_base(sess, start)
     history.append({"stage": "base calibrated", "error": base["error"], "state": base["state"]})
     sess.log(f"base calibrated: error {base['error']:.3f}  {fmt_state(base['state'])}")
-    Jb = fr.J if fr is not None else None
-    zb = bspace.to_z(base["state"]) if bspace is not None else np.zeros(0)
-    rw_b = sess.obj.weighted(base["r"])
-    cur = base
-    eparams = []
-    # add the effects one by one: at their defaults, then at the amplitude of the first parameter (and the
-    # base shift) that the linearised model predicts best (the start of the joint fit)
-    for name in with_effects:
-        eff = s.catalogue[name]
-        sess.runner.phase = f"+ {name}"
-        st = copy.deepcopy(cur["state"])
-        st["effects"][name] = eff.defaults()
-        added = sess.evaluate(st, f"+ {name}")
-        sess.log(f"+ {name} at its defaults: error {added['error']:.3f}")
-        ok = all(any(x.get("ok") for x in res) for res in added["results"])
-        if not ok:
-            errs = [x.get("error") for res in added["results"] for x in res if not x.get("ok")]
-            raise RuntimeError(f"runs with {name} on fail: {(errs[0] or '')[:600]}")
-        if eff.fitted() and Jb is not None:
-            rw_c = sess.obj.weighted(cur["r"])
-            delta = sess.obj.weighted(added["r"]) - rw_c
-            _, hi_a, a_to_v = _amplitude_map(eff)
-            zc = bspace.to_z(cur["state"])
-            val, a, dz = _bounded_ls_with_amplitude(Jb, rw_c, zc, delta, hi_a)
-            st2 = copy.deepcopy(st)
-            st2["effects"][name][eff.fitted()[0].name] = a_to_v(a)
-            st2["base"] = bspace.to_state(np.clip(zc + dz, 0, 1))["base"]
-            sess.log(f"  start from the sensitivity: {eff.fitted()[0].name} = {a_to_v(a):.4g} "
-                     f"(predicted error {val:.3f})")
-            added2 = sess.evaluate(st2, f"+ {name}")
-            if added2["error"] < added["error"]:
-                added = added2
-        history.append({"stage": f"+ {name}", "error": added["error"], "state": added["state"]})
-        cur = added
-        eparams += _fitted_params(eff)
-    # joint fit: base + all added effect parameters
+    Jb, zb = base_jacobian(sess, base, bspace)
+    probe_u = float(s.diagnose_cfg.get("probe", 0.6))
+    item = prepare_fits(sess, base, Jb, zb, [list(with_effects)], probe_u)[0]
+    if item["failed"]:
+        raise RuntimeError(f"runs with {', '.join(with_effects)} on fail: {item['failed']}")
+    added = item["probe"]
+    history.append({"stage": "+ " + ", ".join(with_effects) + " (added)", "error": added["error"],
+                    "state": added["state"]})
+    sess.log(f"+ {', '.join(with_effects)}: error {added['error']:.3f}")
+    lm = item["lm"]
+    # the first iterations exactly as diagnose's fit (single trials), then with two damping levels
     sess.runner.phase = "calibration"
-    space = Space(s, cur["state"], base=bool(s.free), effect_params=eparams)
-    z0 = space.to_z(cur["state"])
-    first = (cur["r"], cur["sim"], cur["results"])
-    rw0 = sess.obj.weighted(first[0])
-    nb = len(zb)
-    J0 = np.zeros((len(rw0), len(z0)))
-    if nb and Jb is not None:
-        J0[:, :nb] = Jb
-    Jx, _ = jacobian(sess.ev, space, z0, rw0, sess.h, "calibration: sensitivities", cols=range(nb, len(z0)))
-    J0[:, nb:] = Jx[:, nb:]
-    fr2 = levenberg_marquardt(sess.ev, space, z0, r0=first, J0=J0,
-                              max_iter=int(s.calibration_cfg.get("max_iter_effects", self_default(s))),
-                              h=sess.h, max_step=sess.max_step, label="calibration", log=sess.log)
-    final = {"state": space.to_state(fr2.z), "r": fr2.r, "sim": fr2.sim, "results": fr2.results,
-             "error": fr2.error}
-    if base["error"] < final["error"]:
-        sess.log("calibration with the effects did not beat the base calibration")
+    first = int(s.diagnose_cfg.get("fit_iter", 6)) if len(with_effects) == 1 else 0
+    n_total = int(s.calibration_cfg.get("max_iter_effects", 10))
+    if first:
+        run_lms(sess.ev, [lm], min(first, n_total), "calibration")
+    if not lm.done and n_total > first:
+        lm.trials = 2
+        lm.small = 0
+        run_lms(sess.ev, [lm], n_total - first, "calibration")
+    f = lm.result()
+    final = {"state": lm.space.to_state(f.z), "r": f.r, "sim": f.sim, "results": f.results, "error": f.error}
+    if final["error"] > base["error"]:
+        sess.log("the fit with the effects did not beat the base calibration")
     history.append({"stage": "calibrated (base + " + ", ".join(with_effects) + ")", "error": final["error"],
                     "state": final["state"]})
     sess.log(f"calibrated: error {final['error']:.3f}  {fmt_state(final['state'])}")
-    unc, corr = uncertainty(fr2.J, fr2.error, space.coords, fr2.z, [x[4] for x in sess.obj.entries])
+    unc, corr = uncertainty(f.J, f.error, lm.space.coords, f.z, [x[4] for x in sess.obj.entries])
     for u in unc:
         u["identifiable"] = bool(u["rel_std"] < 0.1 and not u["at_bound"])
     return {"command": "calibrate", "start": start, "base": base, "final": final, "history": history,
-            "uncertainty": unc, "correlation": corr.tolist(), "coords": [c.label for c in space.coords],
-            "with": list(with_effects), "unexplained": _residual_summary(sess.obj, final["r"])}
+            "uncertainty": unc, "correlation": corr.tolist(), "coords": [c.label for c in lm.space.coords],
+            "with": list(with_effects), "unexplained": _residual_summary(sess.obj, final["r"]),
+            "fit_history": [round(h[1], 4) for h in f.history]}
 
 
 def self_default(s):

@@ -68,7 +68,8 @@ TEST(DumpCustom, LammpsTextLayoutSortedWrappedExact) {
   EXPECT_EQ(rows[1][11], "7");
   EXPECT_EQ(rows[1][12], "0.05");
   EXPECT_EQ(rows[1][13], "0.1");
-  EXPECT_NEAR(std::stod(rows[1][14]), 2000 * 4.0 / 3.0 * M_PI * 0.05 * 0.05 * 0.05, 1e-12);
+  const double m2 = 2000 * 4.0 / 3.0 * M_PI * 0.05 * 0.05 * 0.05;
+  EXPECT_NEAR(std::stod(rows[1][14]), m2, 1e-9 * m2);  // %.10g
   EXPECT_EQ(std::stod(rows[1][15]), 2.25 - 0.2);  // displacement from creation, unwrapped
   for (auto& r : rows) EXPECT_EQ(r.size(), 16u);
 }
@@ -105,7 +106,7 @@ TEST(DumpCustom, UnknownColumnIsAnErrorAtTheToken) {
   }
   try {
     Engine f;
-    f.run(at_dir(std::string(kBox3) + "dump d all custom 10 @d.txt id d_nothing\nrun 0\n", s));
+    f.run(at_dir(std::string(kBox3) + "timestep 1e-6\ndump d all custom 10 @d.txt id d_nothing\nrun 0\n", s));
     FAIL() << "no error for a missing per-atom array";
   } catch (const cleave::InputError& err) {
     EXPECT_NE(std::string(err.what()).find("no per-atom array 'nothing'"), std::string::npos) << err.what();
@@ -301,12 +302,13 @@ TEST(DumpH5md, LayoutAndValuesReadBack) {
 TEST(DumpH5md, UnwritableFileIsNamed) {
   Scratch s;
   Engine e;
-  auto& sim = prepared(e, s, "dump h all h5md 10 @no/such/dir/t.h5\n");
+  fs::create_directories(s.dir() / "t.h5");  // a directory where the file should be
+  auto& sim = prepared(e, s, "dump h all h5md 10 @t.h5\n");
   try {
     sim.dumps[0]->write(sim);
     FAIL() << "no error";
   } catch (const cleave::RuntimeError& err) {
-    EXPECT_NE(std::string(err.what()).find("no/such/dir/t.h5"), std::string::npos) << err.what();
+    EXPECT_NE(std::string(err.what()).find(s / "t.h5"), std::string::npos) << err.what();
   }
 }
 
@@ -316,8 +318,8 @@ TEST(DumpVtk, OneFilePerSnapshotAndASeries) {
   Scratch s;
   {
     Engine e;
-    auto& sim = prepared(e, s, "dump v all vtk 10 @out/grains_*.vtp cracks yes\n");
     fs::create_directories(s.dir() / "out");
+    auto& sim = prepared(e, s, "dump v all vtk 10 @out/grains_*.vtp cracks yes\n");
     auto& p = sim.particles;
     sim.bonds.add(1, 3, p.index_of(1), p.index_of(3));
     sim.bonds.add(2, 3, p.index_of(2), p.index_of(3));

@@ -43,7 +43,7 @@ std::string specimen(const Case& c) {
     return "units si\ndimension 3\nboundary f f f\nregion box block 0 0.012 0 0.012 0 0.024\ncreate_box 2 box\n"
            "create_particles 1 region box radius uniform 1.2mm 1.8mm density 2650 porosity 0.5 seed 11\n"
            "region low block INF INF INF INF INF 0.008\ngroup low region low\n";
-  return "units si\ndimension 2\nboundary f f p\nregion box block 0 0.012 0 0.024 -0.5 0.5\ncreate_box 2 box\n"
+  return "units si\ndimension 2\nthickness 1mm\nboundary f f p\nregion box block 0 0.012 0 0.024 -0.5 0.5\ncreate_box 2 box\n"
          "create_particles 1 region box radius uniform 0.4mm 0.6mm density 2650 porosity 0.18 seed 11\n"
          "region low block INF INF INF 0.008 INF INF\ngroup low region low\n";
 }
@@ -51,7 +51,7 @@ std::string specimen(const Case& c) {
 // Everything the deck declares again after read_restart (as in LAMMPS): styles, fixes, thermo.
 std::string styles(const Case& c) {
   const char* axis = c.dim == 3 ? "z" : "y";
-  std::string vel = c.dim == 3 ? "0 0 -1" : "0 -4 0";
+  std::string vel = c.dim == 3 ? "0 0 -1" : "0 -0.5 0";
   return fmt::format(
       "contact_style linear kn 1e6 ks 5e5 friction 0.5{}\n"
       "bond_style parallel emod 10GPa kratio 2 tensile 2MPa 0.5MPa shear 4MPa 1MPa seed 3\n"
@@ -137,13 +137,10 @@ void continuation(const Case& c, bool single_reference) {
       if (st > N) got[st] = snap;
     expect_same(ref, got, kind);
   }
-  // The test means something: bonds broke after the restart, contacts carried shear.
-  auto last = rows_of(snapshots(s / "ref.cracks").rbegin()->second);
-  auto k_all = snapshots(s / "p2.cracks");
+  // The test means something: bonds broke after the restart.
   size_t after = 0;
-  for (auto& [st, snap] : k_all) after += st > N ? rows_of(snap).size() : 0;
+  for (auto& [st, snap] : snapshots(s / "p2.cracks")) after += st > N ? rows_of(snap).size() : 0;
   EXPECT_GT(after, 0u) << "no bond broke after the restart (the deck should load the specimen harder)";
-  (void)last;
 }
 
 // The restarted run equals the uninterrupted one with its run boundary at the same step; this holds
@@ -167,7 +164,15 @@ class StateFix : public Fix {
   std::vector<double> state{1.5, -2.25, 1e300};
   bool restored = false;
 };
-CLEAVE_REGISTER(Fix, "test_restart_state", StateFix)
+// Registered only while a test needs it (a style registered for good would need a manual page).
+struct ScopedStateFix {
+  ScopedStateFix() {
+    Registry<Fix>::add("test_restart_state", [](cleave::StyleArgs& a) -> std::unique_ptr<Fix> {
+      return std::make_unique<StateFix>(a);
+    }, StateFix::doc);
+  }
+  ~ScopedStateFix() { Registry<Fix>::entries().erase("test_restart_state"); }
+};
 
 // A simulation with every kind of state filled in by hand.
 void fill(Simulation& sim) {
@@ -295,14 +300,14 @@ TEST(RestartFile, EveryFieldRoundTrips) {
   EXPECT_EQ(b.restart_pending.fixes.at("keep").style, "test_restart_state");
   EXPECT_EQ(b.restart_pending.fixes.at("keep").buf, (std::vector<double>{0.1, 0.2, 0.3, -4}));
   EXPECT_TRUE(b.restart_pending.bonds);
-  // Writing the restored simulation again gives the same bytes (nothing lost, nothing invented).
+  // Writing the restored simulation again gives the same bytes (nothing lost, nothing invented; the
+  // fix state not yet taken by a fix is written as it was read).
   cleave::write_restart_file(b, s / "r2.bin");
-  std::string x = slurp(s / "r.bin"), y = slurp(s / "r2.bin");
-  // Only the fix section differs: b has no fix, its pending state is written instead (same bytes).
-  EXPECT_EQ(x, y);
+  EXPECT_EQ(slurp(s / "r.bin"), slurp(s / "r2.bin"));
 }
 
 TEST(RestartFile, FixDeclaredAgainGetsItsState) {
+  ScopedStateFix registered;
   Scratch s;
   {
     Simulation a;

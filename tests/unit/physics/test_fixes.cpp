@@ -150,6 +150,27 @@ TEST(FixHalt, StopsOnThermoKeyword) {
   EXPECT_EQ(sim->step, 38);
 }
 
+TEST(FixHalt, StoredEnergiesAreCurrentAtCheckSteps) {
+  // A disk falling onto a floor; thermo every 10000 steps, the halt checks ewall every 3 steps.
+  auto sim = make_sim(2, -1, 1);
+  add(*sim, 0, 0.0102, 0, 0.01, 2650);
+  cmd(*sim, "contact_style linear kn 1e6 ks 1e6 friction 0.5");
+  cmd(*sim, "fix 1 all nve/sphere");
+  cmd(*sim, "fix grav all gravity 9.81 vector 0 -1 0");
+  cmd(*sim, "fix floor all wall_move plane y 0 lo");
+  cmd(*sim, "fix h all halt 3 ewall > 0 error continue");
+  cmd(*sim, "timestep 1e-5");
+  cmd(*sim, "thermo 10000");
+  sim->run(5000);
+  const double overlap = 0.01 - sim->particles.y[0];
+  EXPECT_EQ(sim->step % 3, 0);
+  EXPECT_LT(sim->step, 5000);
+  EXPECT_GT(overlap, 0.0);
+  // Contact began within the last 3 steps (fall from 0.2 mm: t = sqrt(2 h / g) = 6.4 ms).
+  EXPECT_NEAR(sim->step * 1e-5, std::sqrt(2 * 0.0002 / 9.81), 3e-5);
+  EXPECT_NEAR(sim->energy.wall_strain, 0.5 * 1e6 * overlap * overlap, 1e-9 * 0.5 * 1e6 * overlap * overlap);
+}
+
 TEST(FixHalt, SoftSkipsLaterRunsAndHardIsAnError) {
   auto sim = make_sim(2, -1, 1);
   add(*sim, 0, 0, 0, 0.01, 2650);

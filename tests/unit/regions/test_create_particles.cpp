@@ -79,7 +79,9 @@ TEST(CreateParticles, Genesis2DPorosityAndOverlap) {
   std::string log = ::testing::TempDir() + "cleave_create_particles.log";
   sim.open_log(log, false);
   run_lines(sim, specimen_2d("30mm", "60mm"));
-  run(sim, "create_particles 1 region spec radius uniform 0.2mm 0.3mm density 2400 porosity 0.16 seed 1");
+  // `overlaps keep`: the genesis itself (the default then shrinks radii by the residual overlaps).
+  run(sim, "create_particles 1 region spec radius uniform 0.2mm 0.3mm density 2400 porosity 0.16 seed 1 "
+           "overlaps keep");
   const auto& p = sim.particles;
   ASSERT_GT(p.size(), 7000u);
   double porosity = 1.0 - solid_volume(sim) / (0.03 * 0.06);
@@ -108,11 +110,30 @@ TEST(CreateParticles, Genesis2DPorosityAndOverlap) {
   std::remove(log.c_str());
 }
 
+TEST(CreateParticles, DefaultRemovesTheResidualOverlaps) {
+  // Default `overlaps remove`: radii shrink so that no pair overlaps and no particle pokes out
+  // (no locked-in stress); the porosity rises a little but stays within 0.01 of the target.
+  Simulation sim;
+  sim.set_screen(false);
+  run_lines(sim, specimen_2d("20mm", "40mm"));
+  run(sim, "create_particles 1 region spec radius uniform 0.2mm 0.3mm density 2400 porosity 0.2 seed 4");
+  const auto& p = sim.particles;
+  ASSERT_GT(p.size(), 2500u);
+  EXPECT_NEAR(1.0 - solid_volume(sim) / (0.02 * 0.04), 0.2, 0.01);
+  Quality q = quality(sim, *sim.regions.at("spec"));
+  EXPECT_EQ(q.contacts, 0u) << "mean " << q.mean_overlap << " max " << q.max_overlap;
+  for (size_t i = 0; i < p.size(); ++i) {
+    ASSERT_LE(p.radius[i], 0.0003);
+    ASSERT_GE(p.radius[i], 0.95 * 0.0002);
+    ASSERT_NEAR(p.mass[i], 2400 * kPi * p.radius[i] * p.radius[i] * sim.domain.thickness, 1e-12);
+  }
+}
+
 TEST(CreateParticles, Genesis3DPorosityAndOverlap) {
   Simulation sim;
   sim.set_screen(false);
   run_lines(sim, "region box block 0 8mm 0 8mm 0 8mm\ncreate_box 1 box\n");
-  run(sim, "create_particles 1 region box radius uniform 0.2mm 0.3mm density 2650 porosity 0.40 seed 1");
+  run(sim, "create_particles 1 region box radius uniform 0.2mm 0.3mm density 2650 porosity 0.40 seed 1 overlaps keep");
   const auto& p = sim.particles;
   ASSERT_GT(p.size(), 4000u);
   double porosity = 1.0 - solid_volume(sim) / (0.008 * 0.008 * 0.008);
@@ -182,10 +203,10 @@ TEST(CreateParticles, DifferentSeedDifferentSpecimen) {
 }
 
 TEST(CreateParticles, ConstantRadius) {
-  std::vector<double> a = positions(5, "radius constant 0.25mm");
+  std::vector<double> a = positions(5, "radius constant 0.25mm overlaps keep");
   ASSERT_FALSE(a.empty());
   for (size_t i = 2; i < a.size(); i += 3) ASSERT_DOUBLE_EQ(a[i], 0.00025);
-  EXPECT_EQ(positions(5, "radius 0.25mm"), a);  // `radius R` means constant
+  EXPECT_EQ(positions(5, "radius 0.25mm overlaps keep"), a);  // `radius R` means constant
 }
 
 // ------------------------------------------------------------------ errors

@@ -1,0 +1,76 @@
+#!/usr/bin/python3
+"""cleave compare | diagnose | calibrate: compare the model with measurements, find the missing effect.
+
+    cleave compare   STUDY.yaml [-j N] [-o DIR]
+    cleave diagnose  STUDY.yaml [-j N] [-o DIR]
+    cleave calibrate STUDY.yaml --with EFFECT[,EFFECT] [-j N] [-o DIR]
+
+The cleave binary hands these sub-commands to ``/usr/bin/python3 <source>/tools/cleave_study/cli.py
+SUBCOMMAND ARGS...`` with CLEAVE_BINARY set to itself; run directly, give ``--cleave PATH`` (default:
+$CLEAVE_BINARY, else <source>/build/cleave). Reports go to DIR (default ``report/`` in the working
+directory); cleave runs are cached in DIR/runs (or --cache DIR, or $CLEAVE_STUDY_CACHE) by a hash of the
+template, parameter set, variables and binary. Documentation: docs/study.md.
+"""
+from __future__ import annotations
+
+import argparse
+import os
+import sys
+import time
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, os.path.dirname(HERE))
+
+from cleave_study import report, workflow  # noqa: E402
+from cleave_study.effects import EffectError  # noqa: E402
+from cleave_study.runner import RunError  # noqa: E402
+from cleave_study.study import StudyError  # noqa: E402
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(prog="cleave", description="compare the model with measurements, diagnose "
+                                 "which physical effect is missing, calibrate with it (docs/study.md)")
+    sub = ap.add_subparsers(dest="cmd", required=True)
+    for name, hlp in (("compare", "run the model for every test and report where it fails"),
+                      ("diagnose", "calibrate the base parameters, then rank the catalogue's effects by the "
+                                   "error each removes"),
+                      ("calibrate", "fit the base parameters and the added effects; write the calibrated set")):
+        p = sub.add_parser(name, help=hlp)
+        p.add_argument("study", help="study file (YAML)")
+        p.add_argument("-j", "--jobs", type=int, default=os.cpu_count() or 1, help="cleave runs at once")
+        p.add_argument("-o", "--out", default="report", help="report folder (default: report/)")
+        p.add_argument("--cleave", default=None, help="cleave binary (default: $CLEAVE_BINARY, build/cleave)")
+        p.add_argument("--cache", default=None, help="run cache folder (default: OUT/runs)")
+        p.add_argument("--quiet", action="store_true", help="no progress line, no log")
+        if name == "calibrate":
+            p.add_argument("--with", dest="with_", required=True, metavar="EFFECT[,EFFECT]",
+                           help="effects to add (names from the catalogue, potentials/effects/)")
+    a = ap.parse_args(argv)
+    t0 = time.time()
+    log = (lambda m: None) if a.quiet else (lambda m: print(m, flush=True))
+    try:
+        sess = workflow.Session(a.study, a.jobs, a.out, a.cleave, a.cache, progress=not a.quiet, log=log)
+        log(f"cleave {a.cmd}: {sess.study.name}: {len(sess.study.tests)} tests, {len(sess.obj.entries)} "
+            f"observables, free: {', '.join(f.name for f in sess.study.free) or 'none'}; "
+            f"{len(sess.study.catalogue)} effects in the catalogue; -j {sess.runner.jobs}")
+        if a.cmd == "compare":
+            res = workflow.compare(sess)
+        elif a.cmd == "diagnose":
+            res = workflow.diagnose(sess)
+        else:
+            res = workflow.calibrate(sess, [e.strip() for e in a.with_.split(",") if e.strip()])
+        rep = report.write(sess, res, sess.outdir)
+    except (StudyError, EffectError, RunError, ValueError, RuntimeError, OSError) as e:
+        print(f"cleave {a.cmd}: error: {e}", file=sys.stderr)
+        return 1
+    print(f"cleave {a.cmd}: error {rep['error']:.4g}", end="")
+    if a.cmd == "diagnose":
+        print(f"; {rep['verdict']}", end="")
+    if a.cmd == "calibrate":
+        print(" (history: " + " -> ".join(f"{h['error']:.3g}" for h in rep["error_history"]) + ")", end="")
+    print(f"; report: {os.path.join(sess.outdir, 'report.md')} ({time.time() - t0:.0f} s)")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
