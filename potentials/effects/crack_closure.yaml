@@ -18,8 +18,8 @@ parameters:
     unit: ""
   - name: aperture
     description: normal closure (m) at which a microcrack closes and starts to carry compression
-    default: 1.0e-6
-    range: [1.0e-7, 2.0e-5]
+    default: 3.0e-7
+    range: [3.0e-8, 1.0e-5]
     log: true
     unit: m
 hooks:

@@ -19,11 +19,11 @@ parameters:
 hooks:
   bond_extra: "distribution weibull weibull_shape {weibull_shape}"
 signature:
-  - {observable: ci_ratio, direction: down, note: weak bonds break early - crack initiation at a lower fraction of the peak}
-  - {observable: peak_strength, direction: down, note: the weak tail lowers the strength at a given mean bond strength}
+  - {observable: ci_ratio, direction: down, note: weak bonds break early - cracking (acoustic emission) starts at a lower fraction of the peak}
+  - {observable: E_s50, direction: down, note: early damage softens the pre-peak}
+  - {observable: peak_strength, direction: down, note: the weak tail lowers the strength at a given mean bond strength (absorbed by the base calibration)}
   - {observable: tensile_strength, direction: down, note: a Brazilian disc fails from its weakest bonds}
-  - {observable: peak_strain, direction: up, note: pre-peak damage, a rounder peak}
-  - {observable: cd_ratio, direction: down, note: unstable crack growth starts earlier}
+  - {observable: post80_strain, direction: up, note: damage spread before the peak, a less sudden post-peak}
 separating_tests:
   - {name: brazilian test, kind: brazilian, base: any, note: "the weak tail lowers the tensile strength more than the compressive"}
   - {name: flaw at 45 degrees, kind: ucs, base: flawed, change: {flaw_angle: 45}, note: "a flawed specimen fails from the flaw tips, where the local strength spread matters"}

@@ -4,7 +4,61 @@
 
 namespace cleave {
 
+void BondStore::prepare_buffers(int dim) {
+  fbuf.assign(size() * fstride(dim), 0.0);
+  fail.assign(size(), 0);
+}
+
+void BondStore::gather_forces(Particles& p, int dim) {
+  const size_t n = p.size();
+  if (csr_version_ != version || csr_n_ != n) {
+    pfirst_.assign(n + 1, 0);
+    for (size_t k = 0; k < size(); ++k) { ++pfirst_[ia[k] + 1]; ++pfirst_[ib[k] + 1]; }
+    for (size_t i = 0; i < n; ++i) pfirst_[i + 1] += pfirst_[i];
+    plist_.assign(pfirst_[n], 0);
+    std::vector<int> fill(pfirst_.begin(), pfirst_.end() - 1);
+    for (size_t k = 0; k < size(); ++k) {
+      plist_[fill[ia[k]]++] = static_cast<int>(2 * k);
+      plist_[fill[ib[k]]++] = static_cast<int>(2 * k + 1);
+    }
+    csr_version_ = version;
+    csr_n_ = n;
+  }
+  const int st = fstride(dim);
+  const double* fb = fbuf.data();
+  const int* pf = pfirst_.data();
+  const int* pl = plist_.data();
+  if (dim == 2) {
+#pragma omp parallel for schedule(static)
+    for (long i = 0; i < static_cast<long>(n); ++i) {
+      double fx = 0, fy = 0, tz = 0;
+      for (int q = pf[i]; q < pf[i + 1]; ++q) {
+        const int e = pl[q];
+        const double* f = fb + static_cast<size_t>(e >> 1) * 4;
+        if (e & 1) { fx += f[0]; fy += f[1]; tz += f[3]; }
+        else { fx -= f[0]; fy -= f[1]; tz += f[2]; }
+      }
+      p.fx[i] += fx; p.fy[i] += fy; p.tz[i] += tz;
+    }
+  } else {
+#pragma omp parallel for schedule(static)
+    for (long i = 0; i < static_cast<long>(n); ++i) {
+      double f3[3] = {0, 0, 0}, t3[3] = {0, 0, 0};
+      for (int q = pf[i]; q < pf[i + 1]; ++q) {
+        const int e = pl[q];
+        const double* f = fb + static_cast<size_t>(e >> 1) * st;
+        const double sgn = (e & 1) ? 1.0 : -1.0;
+        const double* t = f + ((e & 1) ? 6 : 3);
+        for (int c = 0; c < 3; ++c) { f3[c] += sgn * f[c]; t3[c] += t[c]; }
+      }
+      p.fx[i] += f3[0]; p.fy[i] += f3[1]; p.fz[i] += f3[2];
+      p.tx[i] += t3[0]; p.ty[i] += t3[1]; p.tz[i] += t3[2];
+    }
+  }
+}
+
 size_t BondStore::add(int64_t a, int64_t b, int i, int j) {
+  ++version;
   tag_a.push_back(a); tag_b.push_back(b); ia.push_back(i); ib.push_back(j); broken.push_back(0);
   state.resize(state.size() + nstate, 0.0);
   ++created;
@@ -12,6 +66,7 @@ size_t BondStore::add(int64_t a, int64_t b, int i, int j) {
 }
 
 void BondStore::refresh_indices(const Particles& p) {
+  ++version;
   size_t out = 0;
   for (size_t k = 0; k < size(); ++k) {
     int i = p.index_of(tag_a[k]), j = p.index_of(tag_b[k]);

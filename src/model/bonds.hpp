@@ -20,6 +20,24 @@ struct BondStore {
   int64_t created = 0;           // bonds ever created (the C of damage D = Cd / C)
   int64_t nbroken = 0, ntensile = 0, nshear = 0;
 
+ private:
+  std::vector<int> pfirst_, plist_;    // CSR: bonds of particle i as 2*k + (0: i is a, 1: i is b)
+  uint64_t csr_version_ = ~0ull;
+  size_t csr_n_ = 0;
+
+ public:
+
+  // Deterministic parallel force accumulation: a style writes each bond's force and torques into
+  // `fbuf` (stride fstride(dim)), then gather_forces() sums them per particle over its bonds in bond
+  // order, so the result is the same bits for any number of threads.
+  //   2D: [Fx, Fy on b; Tz on a; Tz on b]   3D: [F on b (3); T on a (3); T on b (3)]
+  static constexpr int fstride(int dim) { return dim == 2 ? 4 : 9; }
+  std::vector<double> fbuf;
+  std::vector<char> fail;              // per bond: failure mode found by the kernel (0 none)
+  void prepare_buffers(int dim);       // sizes fbuf/fail, refreshes the per-particle bond lists
+  void gather_forces(Particles& p, int dim);
+  uint64_t version = 0;                // changes whenever bonds or their indices change
+
   size_t size() const { return tag_a.size(); }
   int64_t intact() const { return static_cast<int64_t>(size()) - nbroken; }
   double* st(size_t k) { return state.data() + k * nstate; }

@@ -120,7 +120,7 @@ class In {
     if (expect != SIZE_MAX && n != expect) bad(fmt::format("an array has {} values, {} expected", n, expect));
     if (n > (n_ - pos_) / sizeof(T)) bad("an array runs past the end of the section");
     std::vector<T> v(n);
-    std::memcpy(v.data(), p_ + pos_, n * sizeof(T));
+    if (n) std::memcpy(v.data(), p_ + pos_, n * sizeof(T));
     pos_ += n * sizeof(T);
     return v;
   }

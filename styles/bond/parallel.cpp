@@ -190,82 +190,127 @@ class BondParallel : public BondStyle {
     return e;
   }
 
+  // Writes bond k's force on b and the torques into the bond force buffer (BondStore::fbuf).
+  template <int D>
+  static void put(double* f, const Pair& ps, V3 F, V3 M) {
+    if constexpr (D == 2) {
+      f[0] = F.x; f[1] = F.y;
+      f[2] = -(ps.ra.x * F.y - ps.ra.y * F.x) - M.z;  // torque on a: ra x (-F) - M
+      f[3] = (ps.rb.x * F.y - ps.rb.y * F.x) + M.z;   // torque on b: rb x F + M
+    } else {
+      V3 ta = cross(ps.ra, -F) - M, tb = cross(ps.rb, F) + M;
+      store3(f, F); store3(f + 3, ta); store3(f + 6, tb);
+    }
+  }
+
+  // One bond: update its loads (when dt != 0), test its strength, and either record the failure
+  // mode (fail, with the released energy in e) or write its forces (and, when tallying, its energy).
+  template <int D>
+  void bond_one(const Simulation& sim, size_t k, double dt, double* s, double* f, char& fail, double& e) const {
+    const auto& B = sim.bonds;
+    const int a = B.ia[k], b = B.ib[k];
+    Pair ps = pair_state(sim, a, b, D, 0.5 * dt);
+    const V3 n = ps.n;
+    if (s[APERT] > 0) {  // an open microcrack: compression only, once closed
+      if (dt != 0) s[UN] += dt * dot(ps.vrel, ps.nm);
+      double Fc = s[KN] * s[AREA] * std::min(0.0, s[UN] + s[APERT]);
+      s[FN] = Fc;
+      store3(s + NX, n);
+      e = 0.5 * Fc * Fc / (s[KN] * s[AREA]);
+      put<D>(f, ps, (-Fc) * n, V3{});
+      return;
+    }
+    double Fn = s[FN], Mt = s[MT];
+    V3 Fs = load3(s + FSX), Mb = load3(s + MBX);
+    if (dt != 0) {
+      const V3 nm = ps.nm;
+      V3 du = dt * ps.vrel;
+      double dun = dot(du, nm);
+      V3 dth = dt * (ps.wb - ps.wa);
+      if constexpr (D == 2) {
+        // In the plane the frame rotation is exact on the shear magnitude along the tangent
+        // t = z x n: carry fs = Fs . t0 over to the new tangent, then add the increment.
+        V3 n0 = load3(s + NX);
+        if (n0.x == 0 && n0.y == 0) n0 = n;
+        const double fs0 = n0.x * Fs.y - n0.y * Fs.x;  // Fs . (z x n0)
+        V3 t{-n.y, n.x, 0};
+        V3 Fr = (n0.x * n.x + n0.y * n.y > -0.5) ? fs0 * t : Fs;  // a > 120 degree flip is no rotation
+        const double ksa = s[KS] * s[AREA];
+        V3 inc{du.x - dun * nm.x, du.y - dun * nm.y, 0};
+        double fs = dot(Fr, t) - ksa * dot(inc, t);
+        Fs = fs * t;
+        Fn += (s[KN] * s[AREA]) * dun;
+        Mb = V3{0, 0, Mb.z - (s[KN] * s[INER]) * dth.z};
+      } else {
+        V3 n0 = load3(s + NX);
+        if (dot(n0, n0) == 0) n0 = n;
+        // Carry the loads with the bond frame (tilt n0 -> n, spin about the axis), then add the
+        // increments of this step, split along the mid-step normal.
+        double spin = 0.5 * dot(ps.wa + ps.wb, nm) * dt;
+        FrameRotation rot(n0, n, spin);
+        Fs = rot.apply(Fs);
+        Mb = rot.apply(Mb);
+        Fn += (s[KN] * s[AREA]) * dun;
+        Fs = tangential(Fs - (s[KS] * s[AREA]) * (du - dun * nm), n);
+        double dtt = dot(dth, nm);
+        Mb = tangential(Mb - (s[KN] * s[INER]) * (dth - dtt * nm), n);
+        Mt -= s[KS] * s[POLAR] * dtt;
+      }
+    }
+    if constexpr (D == 2) { Fs.z = 0; Mb.x = Mb.y = 0; Mt = 0; }
+    s[FN] = Fn; store3(s + FSX, Fs); store3(s + MBX, Mb); s[MT] = Mt; store3(s + NX, n);
+
+    // Strength: tension first (sigma at the periphery), then shear (Coulomb when tan_phi > 0).
+    const double R = s[RAD], A = s[AREA];
+    const double sig_n = Fn / A;
+    const double sigma = sig_n + beta_ * norm(Mb) * R / s[INER];
+    double tau = norm(Fs) / A;
+    if (D == 3) tau += beta_ * std::abs(Mt) * R / s[POLAR];
+    double gain = 1.0;
+    if (rate_c_ > 0 && dt != 0) {
+      double rate = std::abs(dot(ps.vrel, ps.nm)) / s[LEN];
+      if (rate > rate_ref_) gain = 1.0 + rate_c_ * std::log(rate / rate_ref_);
+    }
+    int mode = 0;
+    if (sigma >= gain * s[SIGC]) mode = static_cast<int>(CrackMode::Tensile);
+    else if (tau >= gain * s[TAUC] - sig_n * s[TANPHI]) mode = static_cast<int>(CrackMode::Shear);
+    if (mode) {
+      e = strain_energy(s);
+      fail = static_cast<char>(mode);
+      s[FN] = 0; s[MT] = 0;
+      for (int q = FSX; q <= MBZ; ++q) s[q] = 0;
+      return;
+    }
+    e = strain_energy(s);
+    put<D>(f, ps, (-Fn) * n + Fs, Mb + Mt * n);
+  }
+
+  // Bonds are independent within a step: the loop runs on all threads, writing per-bond results;
+  // failures, energies and particle forces are then reduced in bond order (deterministic).
   template <int D>
   void kernel(Simulation& sim, bool update) {
     auto& B = sim.bonds;
     const double dt = update ? sim.dt : 0.0;
-    const bool tally = sim.energy.tally;
-    const double beta = beta_;
-    double stored = 0;
-    const size_t nb = B.size();
-    for (size_t k = 0; k < nb; ++k) {
+    const long nb = static_cast<long>(B.size());
+    B.prepare_buffers(D);
+    ebuf_.assign(nb, 0.0);
+    constexpr int st = BondStore::fstride(D);
+#pragma omp parallel for schedule(static)
+    for (long k = 0; k < nb; ++k) {
       if (B.broken[k]) continue;
-      double* s = B.st(k);
-      const int a = B.ia[k], b = B.ib[k];
-      Pair ps = pair_state(sim, a, b, D, 0.5 * dt);
-      const V3 n = ps.n;
-      if (s[APERT] > 0) {  // an open microcrack: compression only, once closed
-        if (dt != 0) s[UN] += dt * dot(ps.vrel, ps.nm);
-        double Fc = s[KN] * s[AREA] * std::min(0.0, s[UN] + s[APERT]);
-        s[FN] = Fc;
-        store3(s + NX, n);
-        if (Fc != 0) {
-          if (tally) stored += 0.5 * Fc * Fc / (s[KN] * s[AREA]);
-          apply_pair(sim, a, b, ps, (-Fc) * n, V3{});
-        }
-        continue;
-      }
-      V3 n0 = load3(s + NX);
-      if (dot(n0, n0) == 0) n0 = n;
-      double Fn = s[FN], Mt = s[MT];
-      V3 Fs = load3(s + FSX), Mb = load3(s + MBX);
-      if (dt != 0) {
-        // Carry the loads with the bond frame (tilt n0 -> n, spin about the axis), then add the
-        // increments of this step, split along the mid-step normal.
-        const V3 nm = ps.nm;
-        double spin = D == 3 ? 0.5 * dot(ps.wa + ps.wb, nm) * dt : 0.0;
-        FrameRotation rot(n0, n, spin);
-        Fs = rot.apply(Fs);
-        Mb = rot.apply(Mb);
-        V3 du = dt * ps.vrel;
-        double dun = dot(du, nm);
-        Fn += (s[KN] * s[AREA]) * dun;
-        Fs = tangential(Fs - (s[KS] * s[AREA]) * (du - dun * nm), n);
-        V3 dth = dt * (ps.wb - ps.wa);
-        double dtt = dot(dth, nm);
-        Mb = tangential(Mb - (s[KN] * s[INER]) * (dth - dtt * nm), n);
-        if (D == 3) Mt -= s[KS] * s[POLAR] * dtt;
-      }
-      if constexpr (D == 2) { Fs.z = 0; Mb.x = Mb.y = 0; Mt = 0; }
-      s[FN] = Fn; store3(s + FSX, Fs); store3(s + MBX, Mb); s[MT] = Mt; store3(s + NX, n);
-
-      // Strength: tension first (sigma at the periphery), then shear (Coulomb when tan_phi > 0).
-      const double R = s[RAD], A = s[AREA];
-      const double sig_n = Fn / A;
-      const double sigma = sig_n + beta * norm(Mb) * R / s[INER];
-      double tau = norm(Fs) / A;
-      if (D == 3) tau += beta * std::abs(Mt) * R / s[POLAR];
-      double gain = 1.0;
-      if (rate_c_ > 0 && dt != 0) {
-        double rate = std::abs(dot(ps.vrel, ps.nm)) / s[LEN];
-        if (rate > rate_ref_) gain = 1.0 + rate_c_ * std::log(rate / rate_ref_);
-      }
-      int mode = 0;
-      if (sigma >= gain * s[SIGC]) mode = static_cast<int>(CrackMode::Tensile);
-      else if (tau >= gain * s[TAUC] - sig_n * s[TANPHI]) mode = static_cast<int>(CrackMode::Shear);
-      if (mode) {
-        double released = strain_energy(s);
-        sim.break_bond(k, static_cast<CrackMode>(mode), released, R);
-        s[FN] = 0; s[MT] = 0;
-        for (int q = FSX; q <= MBZ; ++q) s[q] = 0;
-        continue;
-      }
-      if (tally) stored += strain_energy(s);
-      apply_pair(sim, a, b, ps, (-Fn) * n + Fs, Mb + Mt * n);
+      bond_one<D>(sim, static_cast<size_t>(k), dt, B.st(k), B.fbuf.data() + k * st, B.fail[k], ebuf_[k]);
     }
-    if (tally) sim.energy.bond_strain += stored;
+    double stored = 0;
+    for (long k = 0; k < nb; ++k) {
+      if (B.broken[k]) continue;
+      if (B.fail[k]) sim.break_bond(static_cast<size_t>(k), static_cast<CrackMode>(B.fail[k]), ebuf_[k], B.st(k)[RAD]);
+      else stored += ebuf_[k];
+    }
+    if (sim.energy.tally) sim.energy.bond_strain += stored;
+    B.gather_forces(sim.particles, D);
   }
 
+  std::vector<double> ebuf_;
   double emod_ = 0, kratio_ = 0;
   StrengthDist ten_, shr_;
   bool has_cohesion_ = false;

@@ -112,13 +112,12 @@ create_box 2 box
 create_particles 1 region box radius uniform 1.2mm 1.8mm density 2650 porosity 0.5 seed 5
 region top block INF INF INF INF 0.02 INF
 group top region top
-set_type_top
 contact_style linear kn 1e6 ks 5e5 friction 0.5
 bond_style parallel emod 10GPa kratio 2 tensile 2MPa 0.5MPa shear 4MPa 1MPa seed 3
 create_bonds all gap 0.05mm
 fix int all nve/sphere damp/local 0.3
-fix top all wall_move plane z 0.024 hi velocity 0 0 -1
-fix bot all wall_move plane z 0 lo
+fix top all wall_move plane z $(bound(all,zmax)+0.0012) hi velocity 0 0 -1 kn 1e5
+fix bot all wall_move plane z $(bound(all,zmin)-0.0012) lo kn 1e5
 timestep 1e-7
 thermo 100
 thermo_style custom step time atoms ke nbond nbroken ncontact ebound
@@ -149,7 +148,7 @@ write_data periodic.data
 
 
 def setup_runs():
-    deck = SPECIMEN.replace("set_type_top\n", "")
+    deck = SPECIMEN
     os.makedirs(os.path.join(TMP, "vtk"), exist_ok=True)
     cleave(deck, "specimen")
     cleave(PERIODIC, "periodic")
@@ -395,8 +394,8 @@ def main():
             setup_runs()
         except Exception:
             traceback.print_exc()
-            print(f"FAIL: the decks did not run (files kept in {TMP})")
-            print("0 passed, 1 failed")
+            failed = 1
+            print("FAIL: the decks did not run")
             return 1
         for t in TESTS:
             try:
@@ -415,7 +414,7 @@ def main():
             shutil.rmtree(TMP, ignore_errors=True)
         elif failed:
             print(f"(files kept in {TMP})")
-    print(f"{passed} passed, {failed} failed, {skipped} skipped")
+        print(f"{passed} passed, {failed} failed, {skipped} skipped")
     return 1 if failed else 0
 
 

@@ -32,7 +32,7 @@ SCENARIOS = {
     "strength_heterogeneity": ({"strength_heterogeneity": {"weibull_shape": 2.0}}, {}, "weibull_shape"),
     "platen_friction": ({"platen_friction": {"mu": 0.5}}, {}, "mu"),
     "crack_closure": ({"crack_closure": {"fraction": 0.3, "aperture": 3e-7}}, {}, "fraction"),
-    "rate_dependence": ({"rate_dependence": {"c": 0.1, "rate0": 1.0}}, {}, "c"),
+    "rate_dependence": ({"rate_dependence": {"c": 0.2, "rate0": 1.0}}, {}, "c"),
     "flaw_filling": ({"flaw_filling": {"fill_strength": 0.3, "fill_stiffness": 0.5}}, {}, "fill_strength"),
     "rolling_resistance": ({"rolling_resistance": {"mu_r": 0.2}}, {}, "mu_r"),
     "none": ({}, {}, None),
@@ -46,9 +46,9 @@ def campaign(size="small"):
     """The synthetic lab campaign: intact (with lateral gauges and a crack count), short (h = w), flawed at 0
     degrees, intact at a 4x faster loading rate, and a Brazilian disc."""
     if size == "small":
-        w, h, fl, fw, d = 16, 32, 5, 1.2, 20
+        w, h, fl, fw, d = 16, 32, 8, 1.2, 20
     else:
-        w, h, fl, fw, d = 25, 50, 7.5, 1.2, 30
+        w, h, fl, fw, d = 25, 50, 12.5, 1.2, 30
     sp = {"width_mm": w, "height_mm": h}
     rate = 0.2 / (h * 1e-3)       # 0.1 m/s per platen
     return [

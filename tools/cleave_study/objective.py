@@ -77,6 +77,8 @@ class Objective:
         if not self.entries:
             raise ValueError("the measurements give no observable to compare")
         self.wsum = sum(e[4] for e in self.entries)
+        # effective number of independent entries of the weighted sum (for chi^2-type tests)
+        self.n_eff = self.wsum ** 2 / sum(e[4] ** 2 for e in self.entries)
         self.sqrtw = np.sqrt(np.array([e[4] for e in self.entries]) / self.wsum)
 
     def sim_observables(self, results_per_test, tests=None):

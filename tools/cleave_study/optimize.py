@@ -213,10 +213,12 @@ class LM:
         dz = _solve(self.J, self.rw, self.z, self.lam, self.max_step)
         return float(np.linalg.norm(self.rw + self.J @ dz))
 
-    def last_gain(self):
-        """Relative fall of the error over the last iteration."""
+    def last_gain(self, n=1):
+        """Relative fall of the (best) error over the last ``n`` iterations."""
         h = self.fr.history
-        return (h[-2][1] - h[-1][1]) / h[-2][1] if len(h) >= 2 and h[-2][1] > 0 else 0.0
+        if len(h) < n + 1 or h[-n - 1][1] <= 0:
+            return 0.0
+        return (h[-n - 1][1] - h[-1][1]) / h[-n - 1][1]
 
 
 def run_lms(ev, lms, max_iter, label="fit", prune=None):

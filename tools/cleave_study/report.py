@@ -157,8 +157,9 @@ def write(sess, res, outdir):
         rep["indistinguishable"] = _clean(res["ambiguous"])
         rep["not_testable"] = res["skipped"]
         rep["unexplained"] = _clean(res["unexplained"])
-        rep["criteria"] = {"blamed_if": f"explained >= {res['min_explained']} and base-calibrated error >= "
-                                        f"{res['significance']}",
+        rep["criteria"] = {"blamed_if": f"explained >= {res['min_explained']} and delta_chi2 = n_eff "
+                                        f"(E_base^2 - E_effect^2) >= {res['significance']} (n_eff = "
+                                        f"{sess.obj.n_eff:.1f})",
                            "explained": "1 - (E_effect / E_base_calibrated)^2, E_effect the error of the "
                                         "local fit of the effect's parameters with the base ones",
                            "identifiable": "relative standard deviation of the fitted parameter below 10 % "
@@ -206,10 +207,10 @@ def verdict(res):
             text += f"; it cannot be told apart from {a['effects'][1]} with these tests"
         return text
     eb = res["base"]["error"]
-    if eb < res["significance"]:
-        return (f"nothing to blame: after the base calibration the error ({eb:.2f}) is within the "
-                f"uncertainties (below {res['significance']})")
     best = res["ranking"][0] if res["ranking"] else None
+    if best is None or best.get("delta_chi2", 0) < res["significance"]:
+        return (f"nothing to blame: after the base calibration (error {eb:.2f}) no effect improves the fit by more "
+                f"than noise would (delta chi^2 < {res['significance']})")
     return (f"no catalogued effect explains most of the remaining error ({eb:.2f}); the best, "
             f"{best['effect'] if best else '-'}, removes {100 * (best['explained'] if best else 0):.0f} %. "
             "The residual lies in: " + "; ".join(f"{u['test']} {u['observable']} ({u['stage']}, {u['direction']})"
@@ -284,7 +285,10 @@ def markdown(sess, res, rep):
         L.append(_table(rows, ["effect", "explained", "error with it", "fitted parameters", "identifiable",
                                "blamed", "note"]))
         L.append(f"\nexplained = 1 - (E_effect / E_base)^2; blamed when explained >= {res['min_explained']} "
-                 f"and the base-calibrated error is at least {res['significance']}.\n")
+                 f"and the fit improves chi^2 = n_eff E^2 by at least {res['significance']} (n_eff = "
+                 f"{sess.obj.n_eff:.1f} effective entries): the effect removes most of the error and more than "
+                 "noise would. Identifiable here is the linearised estimate of the fit (relative std < 10 %); "
+                 "`cleave calibrate` checks it with runs at +-20 %.\n")
         L.append("![ranking](ranking.png)\n")
         L.append("### Evidence: what each fitted effect fixes\n")
         for r in res["ranking"]:

@@ -71,6 +71,7 @@ class Runner:
         self.n_run = 0          # runs executed (not cached) by this runner
         self.n_cached = 0
         self.cpu_seconds = 0.0
+        self.wall_in_runs = 0.0
         self._durations = {}    # kind -> list of run times
         self._lock = threading.Lock()
         self.phase = ""
@@ -163,18 +164,31 @@ class Runner:
         for attempt in range(60):
             try:
                 t0 = time.time()
-                p = subprocess.run(cmd, cwd=d, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
-                                   timeout=self.timeout)
-                rc, err = p.returncode, (p.stderr or "") + (p.stdout or "")
-                break
-            except subprocess.TimeoutExpired:
-                rc, err = -1, f"timed out after {self.timeout} s"
+                with open(os.path.join(d, "stderr.txt"), "w+") as ferr:
+                    p = subprocess.Popen(cmd, cwd=d, stdout=subprocess.DEVNULL, stderr=ferr)
+                    cpu = math.nan
+                    timer = threading.Timer(self.timeout, p.kill)  # a run that hangs is killed
+                    timer.start()
+                    try:
+                        _, status, ru = os.wait4(p.pid, 0) if hasattr(os, "wait4") else (0, 0, None)
+                        p.returncode = os.waitstatus_to_exitcode(status) if ru is not None else p.wait()
+                        cpu = (ru.ru_utime + ru.ru_stime) if ru is not None else math.nan
+                    except ChildProcessError:
+                        p.wait()
+                    finally:
+                        timer.cancel()
+                    ferr.seek(0)
+                    rc, err = p.returncode, ferr.read()
+                    if rc == -9:
+                        err += f"\nkilled after {self.timeout} s"
                 break
             except OSError as ex:  # the binary is being rebuilt (text file busy, permission denied, missing)
                 rc, err = -2, f"cannot start {self.binary}: {ex}"
                 time.sleep(5)
         dt = time.time() - t0
-        r = {"ok": False, "error": None, "time": dt, "key": key, "kind": kind}
+        if rc == -2:
+            cpu = 0.0
+        r = {"ok": False, "error": None, "time": dt, "cpu": cpu, "key": key, "kind": kind}
         if rc != 0:
             msg = "\n".join(ln for ln in err.splitlines() if ln.strip())[-2000:]
             r["error"] = f"cleave exited with status {rc}: {msg}"
@@ -195,7 +209,8 @@ class Runner:
             self._failed[key] = r  # failures are remembered for this runner only (a fixed binary retries)
         with self._lock:
             self.n_run += 1
-            self.cpu_seconds += dt
+            self.cpu_seconds += cpu if math.isfinite(cpu) else dt
+            self.wall_in_runs += dt
             self._durations.setdefault(kind, []).append(dt)
         return _unpack(r)
 

@@ -55,7 +55,7 @@ class Session:
     def timing(self):
         return {"wall_seconds": round(time.time() - self.t0, 1), "runs_executed": self.runner.n_run,
                 "runs_cached": self.runner.n_cached, "cpu_seconds_in_runs": round(self.runner.cpu_seconds, 1),
-                "jobs": self.runner.jobs}
+                "wall_seconds_in_runs": round(self.runner.wall_in_runs, 1), "jobs": self.runner.jobs}
 
 
 # --------------------------------------------------------------------------------------------------------
@@ -163,7 +163,7 @@ def base_jacobian(sess, base, bspace):
     return Jb, zb
 
 
-def prepare_fits(sess, base, Jb, zb, groups, probe_u=0.6, trials=1):
+def prepare_fits(sess, base, Jb, zb, groups, probe_u=0.6, trials=2):
     """For each group of effects: switch them on at their probe values (the first fitted parameter `probe_u`
     of the way from off to its far bound, or its first `probes:` value; the others at their defaults) on
     the calibrated base, run it, take finite differences of every effect parameter there (all groups in two
@@ -231,10 +231,10 @@ def diagnose(sess):
     the base-calibrated error they remove (docs/study.md)."""
     s = sess.study
     cfg = s.diagnose_cfg
-    refine_iter = int(cfg.get("fit_iter", 6))
+    refine_iter = int(cfg.get("fit_iter", 8))
     keep_after = int(cfg.get("keep_after", 2))   # from this iteration on, stalled fits are stopped
     min_explained = float(cfg.get("min_explained", 0.5))
-    significance = float(cfg.get("significance", 1.5))
+    significance = float(cfg.get("min_delta_chi2", 9.0))
     probe_u = float(cfg.get("probe", 0.6))
     fd_all = bool(cfg.get("fd_effect", True))
     sess.runner.phase = "base model"
@@ -273,18 +273,18 @@ def diagnose(sess):
         e["space"] = item["lm"].space
         lms.append((e, item["lm"]))
     def prune(fits, it):
-        # after `keep_after` iterations, stop the fits that have stalled without beating the base model
-        # (error fell by less than 3 % over the last iteration and is not below 97 % of the base error) and
-        # the hopeless ones (still above 1.5 x the base error and falling by less than 15 %)
+        # from iteration `keep_after` on, stop the fits that have stalled without beating the base model (the
+        # error fell by less than 3 % over the last two iterations and is not below 97 % of the base error)
+        # and the hopeless ones (still above 1.5 x the base error, less than 15 % gained over two iterations)
         if it < keep_after:
             return
         for lm in fits:
             if lm.done:
                 continue
-            g = lm.last_gain()
+            g = lm.last_gain(2)
             if (g < 0.03 and lm.err >= 0.97 * Eb) or (lm.err > 1.5 * Eb and g < 0.15):
                 lm.done = True
-                sess.log(f"  {lm.label}: stopped (error {lm.err:.3f}, last gain {100 * g:.0f} %)")
+                sess.log(f"  {lm.label}: stopped (error {lm.err:.3f}, {100 * g:.0f} % gained in two steps)")
 
     run_lms(sess.ev, [lm for _, lm in lms], refine_iter, "effect fits", prune)
     for e, lm in lms:
@@ -317,7 +317,9 @@ def diagnose(sess):
                                                                 "at_bound": u["at_bound"]} for u in e["uncertainty"]}
         if e["method"] == "failed":
             item["failed"] = e["error_text"]
-        item["blamed"] = bool(e["explained"] >= min_explained and Eb >= significance)
+        dchi2 = sess.obj.n_eff * (Eb ** 2 - float(e["best"]["error"]) ** 2)
+        item["delta_chi2"] = round(dchi2, 2)
+        item["blamed"] = bool(e["explained"] >= min_explained and dchi2 >= significance)
         ranking.append(item)
     blamed = [x["effect"] for x in ranking if x["blamed"]]
     # --- can the leaders be told apart?
@@ -461,16 +463,10 @@ def calibrate(sess, with_effects):
                     "state": added["state"]})
     sess.log(f"+ {', '.join(with_effects)}: error {added['error']:.3f}")
     lm = item["lm"]
-    # the first iterations exactly as diagnose's fit (single trials), then with two damping levels
+    # the same steps as diagnose's fit of the effect (cached when diagnose ran in the same cache), continued
     sess.runner.phase = "calibration"
-    first = int(s.diagnose_cfg.get("fit_iter", 6)) if len(with_effects) == 1 else 0
     n_total = int(s.calibration_cfg.get("max_iter_effects", 10))
-    if first:
-        run_lms(sess.ev, [lm], min(first, n_total), "calibration")
-    if not lm.done and n_total > first:
-        lm.trials = 2
-        lm.small = 0
-        run_lms(sess.ev, [lm], n_total - first, "calibration")
+    run_lms(sess.ev, [lm], n_total, "calibration")
     f = lm.result()
     final = {"state": lm.space.to_state(f.z), "r": f.r, "sim": f.sim, "results": f.results, "error": f.error}
     if final["error"] > base["error"]:
@@ -481,10 +477,62 @@ def calibrate(sess, with_effects):
     unc, corr = uncertainty(f.J, f.error, lm.space.coords, f.z, [x[4] for x in sess.obj.entries])
     for u in unc:
         u["identifiable"] = bool(u["rel_std"] < 0.1 and not u["at_bound"])
+        u["method"] = "linearised (Jacobian)"
+    tol = float(s.calibration_cfg.get("identifiable_within", 0.2))
+    prof = profile_check(sess, lm, final, tol)
+    for u in unc:
+        if u["name"] in prof:
+            u.update(prof[u["name"]])
     return {"command": "calibrate", "start": start, "base": base, "final": final, "history": history,
             "uncertainty": unc, "correlation": corr.tolist(), "coords": [c.label for c in lm.space.coords],
             "with": list(with_effects), "unexplained": _residual_summary(sess.obj, final["r"]),
             "fit_history": [round(h[1], 4) for h in f.history]}
+
+
+def profile_check(sess, lm, final, tol=0.2):
+    """Identifiability of each fitted effect parameter at +-tol (20 %): runs with the parameter x (1 + tol)
+    and x / (1 + tol) (the rest as fitted), the base parameters re-adapted along the fit's Jacobian (the
+    linearised profile). Identifiable when both profile errors exceed the fit's by 2 sigma
+    (E_p^2 - E^2 >= 4 / n_eff) and neither run fits better, and the value is not at a bound."""
+    sp = lm.space
+    nb = sum(1 for c in sp.coords if c.kind == "base")
+    jobs = []
+    for j, c in enumerate(sp.coords):
+        if c.kind != "effect":
+            continue
+        v = fx.from_unit(float(lm.fr.z[j]), c.lo, c.hi, c.log)
+        for fac in (1 + tol, 1 / (1 + tol)):
+            st = copy.deepcopy(final["state"])
+            vv = min(max(v * fac, c.lo), c.hi)
+            st["effects"][c.effect][c.name] = vv
+            jobs.append((c, fac, vv, st))
+    if not jobs:
+        return {}
+    sess.runner.phase = "identifiability"
+    outs = sess.ev.evaluate([j[3] for j in jobs], "identifiability (+-%d %%)" % round(100 * tol))
+    Jb = lm.fr.J[:, :nb]
+    z_base = lm.fr.z[:nb]
+    E2 = final["error"] ** 2
+    need = 4.0 / sess.obj.n_eff
+    out = {}
+    from .optimize import _solve
+    for (c, fac, vv, st), o in zip(jobs, outs):
+        rw = sess.obj.weighted(o[0])
+        raw = float(np.linalg.norm(rw))
+        if nb:
+            dz = _solve(Jb, rw, z_base, 1e-3, 0.3)
+            prof = float(np.linalg.norm(rw + Jb @ dz))
+        else:
+            prof = raw
+        prof = min(prof, raw)
+        d = out.setdefault(c.label, {"profile": [], "identifiable_profile": True})
+        d["profile"].append({"value": float(f"{vv:.5g}"), "error_raw": round(raw, 4), "error_profile": round(prof, 4)})
+        if raw < final["error"] or prof ** 2 - E2 < need or vv in (c.lo, c.hi):
+            d["identifiable_profile"] = False
+    for k, d in out.items():
+        d["identifiable"] = d["identifiable_profile"]
+        d["method"] = f"profile at +-{100 * tol:.0f} % (base re-adapted linearly); 2 sigma = E^2 + {need:.3f}"
+    return out
 
 
 def self_default(s):

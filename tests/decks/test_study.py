@@ -1,0 +1,354 @@
+#!/usr/bin/python3
+"""Tests of tools/cleave_study (`cleave compare | diagnose | calibrate`), ending with the tests on data with a
+hidden effect (issue 5).
+
+Usage: /usr/bin/python3 tests/decks/test_study.py /path/to/build/cleave [--only NAME[,NAME]] [-j N]
+
+Fast checks first (catalogue, hooks, manifest, error definition, extraction, templates, a user effect
+declared in YAML only, `cleave compare` end to end). Then, for every effect of the catalogue, a test makes
+synthetic measurements with cleave (the effect on at a value the test chooses, the base parameters moved:
+pb_emod x 1.25, bond strengths x 0.85, 2 % noise on the stresses; a 5-test campaign of tiny 2D specimens,
+tools/cleave_study/hidden.py), runs `diagnose` from the base model and asserts that the hidden effect is
+ranked first, then `calibrate --with` it and asserts that the error falls by at least 70 % and that its
+parameter is recovered within 20 % when the report calls it identifiable. A test without hidden effect
+asserts that nothing is blamed; a test whose hidden change is not in the catalogue (a Coulomb friction angle
+of the bond cement) asserts that no catalogued effect is credited with most of the error and that the
+report says where the residual lies. Runs are cached (by a hash of deck + variables) for the whole test run.
+Set CLEAVE_KEEP_TEST_OUTPUT=DIR to keep the reports. Prints 'N passed, M failed'; exits 1 on failure.
+"""
+import math
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+import time
+import traceback
+
+import numpy as np
+import yaml
+
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+TOOLS = os.path.join(ROOT, "tools")
+sys.dont_write_bytecode = True
+sys.path.insert(0, TOOLS)
+
+from cleave_study import effects as fx  # noqa: E402
+from cleave_study import extract, hidden, objective, study, units  # noqa: E402
+
+PY = "/usr/bin/python3" if os.path.exists("/usr/bin/python3") else sys.executable
+CLI = os.path.join(TOOLS, "cleave_study", "cli.py")
+TESTS = []
+CLEAVE = None
+TMP = None
+JOBS = 2
+CACHE = None
+RESULTS = {}
+
+
+def test(fn):
+    TESTS.append(fn)
+    return fn
+
+
+class Skip(Exception):
+    pass
+
+
+def need_cleave():
+    if not CLEAVE:
+        raise Skip("no cleave binary given")
+
+
+# ----------------------------------------------------------------------------------------------------------
+# fast checks
+
+@test
+def catalogue_has_every_effect_with_docs():
+    cat = fx.load_catalogue()
+    want = {"crack_closure", "strength_heterogeneity", "rolling_resistance", "platen_friction",
+            "rate_dependence", "flaw_filling"}
+    assert want <= set(cat), f"missing effects: {want - set(cat)}"
+    for name, e in cat.items():
+        assert e.docs and os.path.exists(os.path.join(ROOT, e.docs)), f"{name}: docs page {e.docs} missing"
+        assert e.signature, f"{name}: no signature"
+        for p in e.params:
+            assert p.lo < p.hi and p.lo <= p.default <= p.hi
+
+
+@test
+def hooks_join_and_conflict():
+    cat = fx.load_catalogue()
+    h = fx.combine_hooks({"strength_heterogeneity": {"weibull_shape": 3.0}, "crack_closure": {"fraction": 0.2,
+                          "aperture": 1e-6}, "platen_friction": {"mu": 0.25}}, cat)
+    assert h["bond_extra"] == "microcracks 0.2 1e-06 distribution weibull weibull_shape 3", h
+    assert h["wall_extra"] == "friction 0.25", h
+    h = fx.combine_hooks({"flaw_filling": {"fill_strength": 0.1, "fill_stiffness": 0.5}}, cat)
+    assert h == {"flaw_mode": "filled", "fill_strength": "0.1", "fill_stiffness": "0.5"}, h
+    a = fx.Effect({"name": "a", "parameters": [{"name": "x", "range": [0, 1]}], "hooks": {"flaw_mode": "open"}})
+    b = fx.Effect({"name": "b", "parameters": [{"name": "x", "range": [0, 1]}], "hooks": {"flaw_mode": "filled"}})
+    try:
+        fx.combine_hooks({"a": {}, "b": {}}, {"a": a, "b": b})
+    except fx.EffectError:
+        pass
+    else:
+        raise AssertionError("two effects setting flaw_mode differently must be refused")
+    try:
+        fx.Effect({"name": "c", "parameters": [{"name": "x", "range": [0, 1], "off": 0}], "hooks": {"v": "{x}"}})
+    except fx.EffectError:
+        pass
+    else:
+        raise AssertionError("a bare `off:` key (YAML boolean) must be refused")
+
+
+@test
+def units_and_normalised_coordinates():
+    assert units.si("35GPa") == 35e9 and units.si("0.2mm") == 2e-4 and units.si(3) == 3.0
+    assert abs(units.si("0.1mm/s") - 1e-4) < 1e-15
+    for log in (False, True):
+        z = fx.to_unit(5.0, 1.0, 20.0, log)
+        assert abs(fx.from_unit(z, 1.0, 20.0, log) - 5.0) < 1e-12
+
+
+def _manifest(d, tests):
+    os.makedirs(d, exist_ok=True)
+    p = os.path.join(d, "measurements.yaml")
+    with open(p, "w") as fh:
+        yaml.safe_dump({"tests": tests}, fh)
+    return p
+
+
+def _study(d, manifest, extra=None):
+    s = {"measurements": manifest, "model": {"params": os.path.join(ROOT, "potentials", "red_sandstone.yaml"),
+                                             "vars": {"rmin": 0.0006, "porosity": 0.21}}}
+    s.update(extra or {})
+    p = os.path.join(d, "study.yaml")
+    with open(p, "w") as fh:
+        yaml.safe_dump(s, fh)
+    return p
+
+
+@test
+def manifest_and_error_definition():
+    d = os.path.join(TMP, "errdef")
+    e = np.linspace(0, 0.002, 200)
+    s = 20e9 * e
+    s[150:] = s[149] * np.linspace(1, 0.5, 50)
+    os.makedirs(d, exist_ok=True)
+    study.write_curve(os.path.join(d, "c.csv"), e, s)
+    m = _manifest(d, [{"id": "a", "kind": "ucs", "specimen": {"width_mm": 16, "height_mm": 32}, "curve": "c.csv",
+                       "results": {"peak_strength_MPa": {"value": 30.0, "std": 1.5}}},
+                      {"id": "b", "kind": "brazilian", "specimen": {"diameter_mm": 20},
+                       "results": {"tensile_strength_MPa": 3.0}}])
+    st = study.Study(_study(d, m))
+    obj = objective.Objective(st)
+    ent = {(t, o): (v, u, w) for t, o, v, u, w in obj.entries}
+    assert ent[("a", "peak_strength")][:2] == (30.0, 1.5), "a result with std: u = std (above the floor)"
+    assert abs(ent[("b", "tensile_strength")][1] - 0.09) < 1e-12, "no std: u = 3 % floor of 3 MPa"
+    close(ent[("a", "E_t50")][0], 20.0, 1e-4, "E_t50 of a linear curve (GPa)")
+    sim = {"a": {o: ent[("a", o)][0] for (t, o) in ent if t == "a"}, "b": {"tensile_strength": 3.09}}
+    sim["a"]["peak_strength"] = 33.0  # r = 2
+    r = obj.residuals(sim)
+    w = np.array([x[4] for x in obj.entries])
+    expect = math.sqrt((1.0 * 2 ** 2 + 1.0 * 1 ** 2) / w.sum())
+    close(obj.error(r), expect, 1e-9, "weighted RMS of normalised residuals")
+    sim["b"] = {}
+    assert obj.residuals(sim)[[i for i, x in enumerate(obj.entries) if x[0] == "b"][0]] == objective.PENALTY
+
+
+@test
+def extraction_is_the_same_for_measured_and_simulated():
+    e = np.linspace(0, 0.002, 300)
+    s = np.where(e < 0.0015, 25e9 * e, 25e9 * 0.0015 * (1 - (e - 0.0015) / 0.001))
+    toe = np.r_[np.linspace(0, 1e-4, 20), 1e-4 + e]
+    stoe = np.r_[np.zeros(20), s]
+    c1 = extract.prepare(e, s, smoothing=1)
+    c2 = extract.prepare(toe, stoe, smoothing=1)
+    o1, _ = extract.ucs_observables(c1)
+    o2, _ = extract.ucs_observables(c2)
+    for k in ("peak_strength", "peak_strain", "E_t50"):
+        close(o2[k], o1[k], 0.01, f"{k} with a seating toe")
+    close(o1["E_t50"], 25.0, 1e-6, "E_t50")
+    close(o1["peak_strength"], 37.5, 0.005, "peak")
+
+
+@test
+def templates_run_with_and_without_hooks():
+    need_cleave()
+    d = os.path.join(TMP, "tpl")
+    os.makedirs(d, exist_ok=True)
+    base = [CLEAVE, "-var", "rmin", "0.0007", "-var", "porosity", "0.21", "-screen", "none"]
+    for tpl, extra in (("ucs.in", []), ("ucs.in", ["-var", "flaw_angle", "30", "-var", "wall_extra", "friction 0.2"]),
+                       ("brazilian.in", ["-var", "bond_extra", "distribution weibull weibull_shape 4"])):
+        log = os.path.join(d, "log." + tpl)
+        r = subprocess.run(base[:1] + ["-in", os.path.join(TOOLS, "cleave_study", "templates", tpl)] + base[1:]
+                           + extra + ["-log", log], capture_output=True, text=True, cwd=d)
+        assert r.returncode == 0, f"{tpl} {extra}: {r.stderr[-500:]}"
+        from cleave_post import thermo
+        t = thermo(log, ["v_strain", "v_stress", "v_lateral", "nbroken", "ntensile", "nshear"])
+        assert np.max(t["v_stress"]) > 1e6, f"{tpl}: no load"
+
+
+@test
+def user_effect_from_yaml_only():
+    """A new effect declared by a YAML file in the study's own catalogue folder: loaded, switched on through
+    its hook, run; no code change."""
+    need_cleave()
+    d = os.path.join(TMP, "user_effect")
+    os.makedirs(os.path.join(d, "effects"), exist_ok=True)
+    with open(os.path.join(d, "effects", "contact_damping.yaml"), "w") as fh:
+        fh.write("name: contact_damping\ntitle: normal contact dashpots\nparameters:\n"
+                 "  - {name: beta, default: 0.2, off_value: 0.0, range: [0.0, 0.9]}\n"
+                 "hooks:\n  contact_extra: \"damp_normal {beta}\"\n"
+                 "signature:\n  - {observable: post80_strain, direction: up}\ndocs: docs/howto_effect.md\n")
+    m = _manifest(d, [{"id": "bz", "kind": "brazilian", "specimen": {"diameter_mm": 20},
+                       "results": {"tensile_strength_MPa": 5.0}}])
+    st = study.Study(_study(d, m, {"catalogue": ["effects"], "effects": {"contact_damping": {"beta": 0.3}}}))
+    assert "contact_damping" in st.catalogue and "rolling_resistance" in st.catalogue
+    from cleave_study.runner import Runner, state
+    rn = Runner(st, CLEAVE, 1, os.path.join(d, "runs"), progress=False)
+    v = rn.test_vars(st.tests[0], state({}, st.effects_on))
+    assert v["contact_extra"] == "damp_normal 0.3", v
+    res = rn.run_many([(st.tests[0], state({}, st.effects_on))])
+    assert res[0][0]["ok"], res[0][0].get("error")
+
+
+@test
+def compare_end_to_end():
+    need_cleave()
+    d = os.path.join(TMP, "compare")
+    e = np.linspace(0, 0.0012, 100)
+    os.makedirs(d, exist_ok=True)
+    study.write_curve(os.path.join(d, "ucs.csv"), e, 25e9 * e * (1 - 0.3 * (e / 0.0012) ** 2))
+    m = _manifest(d, [{"id": "ucs", "kind": "ucs", "specimen": {"width_mm": 16, "height_mm": 32}, "curve": "ucs.csv"},
+                      {"id": "bz", "kind": "brazilian", "specimen": {"diameter_mm": 20},
+                       "results": {"tensile_strength_MPa": {"value": 5.0, "std": 0.3}}}])
+    sp = _study(d, m)
+    r = subprocess.run([PY, CLI, "compare", sp, "-j", str(JOBS), "-o", os.path.join(d, "report"), "--cleave", CLEAVE,
+                        "--cache", CACHE], capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr[-1500:]
+    with open(os.path.join(d, "report", "report.yaml")) as fh:
+        rep = yaml.safe_load(fh)
+    assert isinstance(rep["error"], float) and rep["error"] > 0
+    assert "ucs" in rep["tests"] and "residual" in rep["tests"]["ucs"]["observables"]["peak_strength"]
+    for f in ("report.md", "errors.png", "overlay_ucs.png", "residual_strain.png", "strength_angle.png"):
+        assert os.path.getsize(os.path.join(d, "report", f)) > 0, f
+
+
+# ----------------------------------------------------------------------------------------------------------
+# tests on data with a hidden effect
+
+def close(a, b, rel, what=""):
+    assert math.isfinite(a) and abs(a - b) <= rel * max(abs(b), 1e-300), \
+        f"{what}: {a:.6g} vs expected {b:.6g} (tol {rel:.1%})"
+
+
+def scenario(name):
+    need_cleave()
+    if name not in RESULTS:
+        RESULTS[name] = hidden.run_scenario(name, os.path.join(TMP, "hidden"), CLEAVE, JOBS, CACHE)
+        print("  " + hidden.summary(RESULTS[name]), flush=True)
+    res = RESULTS[name]
+    assert "error" not in res, f"{name}: {res['error']}"
+    return res
+
+
+def _hidden_effect_test(name):
+    res = scenario(name)
+    dg = res["diagnose"]
+    rk = dg["ranking"]
+    assert rk and rk[0]["effect"] == name, \
+        f"{name} hidden, ranked: {[(r['effect'], r['explained']) for r in rk[:3]]}"
+    assert name in dg["blamed"], f"{name} ranked first but not blamed: {rk[0]}"
+    cal = res["calibrate"]
+    hist = cal["error_history"]
+    e0, e_end = hist[0]["error"], hist[-1]["error"]
+    assert e_end <= 0.3 * e0, f"calibrate --with {name}: error {e0:.3g} -> {e_end:.3g} (< 70 % reduction)"
+    assert e_end < hist[1]["error"], f"adding {name} did not improve on the calibrated base model"
+    pname = hidden.SCENARIOS[name][2]
+    true_v = hidden.SCENARIOS[name][0][name][pname]
+    got = cal["model"]["effects"][name][pname]
+    ident = cal["identifiable"].get(f"{name}.{pname}")
+    if ident:
+        assert abs(got / true_v - 1) <= 0.2, f"{pname} = {got:.4g}, true {true_v:g} (reported identifiable)"
+    else:
+        print(f"  note: {name}.{pname} = {got:.4g} (true {true_v:g}) reported not identifiable")
+    assert os.path.exists(cal["parameter_file"])
+
+
+for _name in ("strength_heterogeneity", "platen_friction", "crack_closure", "rate_dependence", "flaw_filling",
+              "rolling_resistance"):
+    def _f(n=_name):
+        _hidden_effect_test(n)
+    _f.__name__ = f"hidden_{_name}"
+    test(_f)
+
+
+@test
+def hidden_none_blames_nothing():
+    res = scenario("none")
+    dg = res["diagnose"]
+    assert dg["blamed"] == [], f"nothing hidden, blamed: {dg['blamed']} ({dg['ranking'][:2]})"
+    assert "nothing to blame" in dg["verdict"] or "no catalogued effect" in dg["verdict"], dg["verdict"]
+
+
+@test
+def hidden_not_in_catalogue_is_not_credited():
+    res = scenario("not_in_catalogue")
+    dg = res["diagnose"]
+    rk = dg["ranking"]
+    assert all(r["explained"] < 0.5 for r in rk), \
+        f"a catalogued effect credited with most of the error: {[(r['effect'], r['explained']) for r in rk[:3]]}"
+    assert dg["blamed"] == []
+    assert dg["unexplained"], "the report must say where the unexplained residual lies"
+    assert dg["unexplained"][0]["test"] and dg["unexplained"][0]["observable"]
+
+
+# ----------------------------------------------------------------------------------------------------------
+
+def main():
+    global CLEAVE, TMP, JOBS, CACHE
+    args = sys.argv[1:]
+    only = None
+    if "--only" in args:
+        i = args.index("--only")
+        only = set(args[i + 1].split(","))
+        del args[i:i + 2]
+    if "-j" in args:
+        i = args.index("-j")
+        JOBS = int(args[i + 1])
+        del args[i:i + 2]
+    else:
+        JOBS = max(1, os.cpu_count() or 1)
+    CLEAVE = os.path.abspath(args[0]) if args else None
+    keep = os.environ.get("CLEAVE_KEEP_TEST_OUTPUT")
+    TMP = keep or tempfile.mkdtemp(prefix="cleave_study_")
+    os.makedirs(TMP, exist_ok=True)
+    CACHE = os.path.join(TMP, "cache")
+    passed, failed, skipped = 0, [], 0
+    t0 = time.time()
+    for fn in TESTS:
+        if only and fn.__name__ not in only:
+            continue
+        t1 = time.time()
+        try:
+            fn()
+        except Skip as s:
+            skipped += 1
+            print(f"SKIP {fn.__name__}: {s}")
+            continue
+        except Exception:  # noqa: BLE001 - report every failure, keep going
+            failed.append(fn.__name__)
+            print(f"FAIL {fn.__name__} ({time.time() - t1:.0f} s)\n{traceback.format_exc()}", flush=True)
+            continue
+        passed += 1
+        print(f"PASS {fn.__name__} ({time.time() - t1:.0f} s)", flush=True)
+    if not keep:
+        shutil.rmtree(TMP, ignore_errors=True)
+    print(f"{passed} passed, {len(failed)} failed" + (f", {skipped} skipped" if skipped else "")
+          + f" ({time.time() - t0:.0f} s)")
+    return 1 if failed else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,2 @@
+tests: [
+  - name: a

@@ -1,0 +1,6 @@
+tests:
+  - name: a
+    kind: ucs
+    specimen: {width: 50mm, height: 100mm}
+    flaw: yes
+    curve: a.csv

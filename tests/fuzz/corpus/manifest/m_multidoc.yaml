@@ -1,0 +1,4 @@
+tests:
+  - name: a
+---
+tests: []

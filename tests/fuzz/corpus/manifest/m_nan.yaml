@@ -1,0 +1,5 @@
+tests:
+  - name: a
+    kind: ucs
+    specimen: {width: .nan, height: .inf}
+    results: {E_GPa: .nan}

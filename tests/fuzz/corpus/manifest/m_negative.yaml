@@ -1,0 +1,5 @@
+tests:
+  - name: a
+    kind: ucs
+    specimen: {width: -50mm, height: 100mm}
+    results: {E_GPa: 5}
