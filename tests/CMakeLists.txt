@@ -23,3 +23,16 @@ foreach(t ${CLEAVE_DECK_TESTS})
   add_test(NAME deck_${n} COMMAND /usr/bin/python3 ${t} $<TARGET_FILE:cleave>)
   set_tests_properties(deck_${n} PROPERTIES TIMEOUT 900 WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 endforeach()
+
+# Fuzz corpus replay: the libFuzzer harnesses of tests/fuzz built as plain programs (-DCLEAVE_FUZZ_REPLAY
+# with a small main) that run every input of their committed corpus once. A crash, a sanitizer report
+# (in the ASan build) or an unexpected exception fails the test. `ctest -L fuzz` runs only these.
+foreach(h deck expression manifest)
+  add_executable(fuzz_replay_${h} ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/fuzz_${h}.cpp
+                                  ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/replay_main.cpp)
+  target_compile_definitions(fuzz_replay_${h} PRIVATE CLEAVE_FUZZ_REPLAY)
+  target_compile_options(fuzz_replay_${h} PRIVATE ${CLEAVE_WARNINGS})
+  target_link_libraries(fuzz_replay_${h} PRIVATE cleave_objects)
+  add_test(NAME fuzz_replay_${h} COMMAND fuzz_replay_${h} ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus/${h})
+  set_tests_properties(fuzz_replay_${h} PROPERTIES LABELS fuzz TIMEOUT 600)
+endforeach()

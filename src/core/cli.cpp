@@ -4,6 +4,8 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <unistd.h>
+#include <cerrno>
 
 #include <fmt/format.h>
 
@@ -18,6 +20,8 @@ void usage(std::FILE* out) {
   std::fprintf(out,
                "cleave %s - bonded-particle simulation of rock fracture\n\n"
                "Usage: cleave -in DECK [-var NAME VALUE ...] [-log FILE|none] [-screen none] [-echo screen|log|both|none]\n"
+               "              [-threads N]\n"
+               "       cleave compare|diagnose|calibrate STUDY.yaml [-j N] [-o DIR] [--with EFFECT,...]\n"
                "       cleave -h\n\n",
                CLEAVE_VERSION);
 }
@@ -44,9 +48,33 @@ void help() {
 
 }  // namespace
 
+// `cleave compare|diagnose|calibrate STUDY.yaml ...`: the comparison workflow (tools/cleave_study) runs
+// in Python with Debian's numpy/matplotlib; it drives this same binary for every simulation.
+int run_study_tool(const std::vector<std::string>& args) {
+  std::string script = std::string(CLEAVE_SOURCE_DIR) + "/tools/cleave_study/cli.py";
+  if (!std::filesystem::exists(script)) {
+    std::fprintf(stderr, "ERROR: %s: the study tools are missing (%s)\n", args[0].c_str(), script.c_str());
+    return 1;
+  }
+  std::error_code ec;
+  auto self = std::filesystem::read_symlink("/proc/self/exe", ec);
+  if (!ec) setenv("CLEAVE_BINARY", self.c_str(), 1);
+  std::vector<std::string> argv_s = {"/usr/bin/python3", script};
+  argv_s.insert(argv_s.end(), args.begin(), args.end());
+  std::vector<char*> argv;
+  for (auto& s : argv_s) argv.push_back(s.data());
+  argv.push_back(nullptr);
+  execv(argv[0], argv.data());
+  std::fprintf(stderr, "ERROR: cannot run /usr/bin/python3: %s\n", std::strerror(errno));
+  return 1;
+}
+
 int cli_main(const std::vector<std::string>& args) {
+  if (!args.empty() && (args[0] == "compare" || args[0] == "diagnose" || args[0] == "calibrate"))
+    return run_study_tool(args);
   std::string deck, logfile = "log.cleave";
   bool screen = true;
+  int threads = 1;
   Input::Echo echo = Input::Echo::None;
   std::vector<std::pair<std::string, std::vector<std::string>>> vars;
   for (size_t i = 0; i < args.size(); ++i) {
@@ -73,6 +101,11 @@ int cli_main(const std::vector<std::string>& args) {
         else if (s == "both") echo = Input::Echo::Both;
         else if (s == "none") echo = Input::Echo::None;
         else { std::fprintf(stderr, "ERROR: -echo takes screen, log, both or none, not '%s'\n", s.c_str()); return 1; }
+      } else if (a == "-threads" || a == "-nt") {
+        std::string s = need("a thread count");
+        auto n = parse_int(s);
+        if (!n || *n < 1) { std::fprintf(stderr, "ERROR: -threads needs a positive integer, not '%s'\n", s.c_str()); return 1; }
+        threads = static_cast<int>(*n);
       } else if (a == "-var" || a == "-v") {
         std::string name = need("a variable name");
         std::vector<std::string> vals;
@@ -98,6 +131,7 @@ int cli_main(const std::vector<std::string>& args) {
   }
   Simulation sim;
   sim.set_screen(screen);
+  sim.nthreads = threads;
   try {
     Input input(sim);
     sim.input = &input;

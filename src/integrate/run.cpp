@@ -5,6 +5,9 @@
 #include <csignal>
 #include <cstdio>
 #include <unistd.h>
+#ifdef _OPENMP
+#include <omp.h>
+#endif
 
 #include <fmt/format.h>
 
@@ -120,6 +123,11 @@ void Simulation::run(int64_t nsteps, bool pre) {
   run_start = step;
   run_stop = step + nsteps;
   run_steps = nsteps;
+#ifdef _OPENMP
+  // Threads only where asked for (`processors N`, -threads N): oversubscribed OpenMP barriers are
+  // far slower than one thread. Results are the same bits for any thread count.
+  omp_set_num_threads(nthreads);
+#endif
   if (pre || !setup_valid) setup_run();
   setup_valid = true;
   thermo->header(*this);

@@ -31,7 +31,7 @@ TRUE_BASE = {"pb_emod": 43.75e9, "pb_tensile": 42.5e6, "pb_shear": 42.5e6, "pb_t
 SCENARIOS = {
     "strength_heterogeneity": ({"strength_heterogeneity": {"weibull_shape": 2.0}}, {}, "weibull_shape"),
     "platen_friction": ({"platen_friction": {"mu": 0.5}}, {}, "mu"),
-    "crack_closure": ({"crack_closure": {"fraction": 0.3, "aperture": 3e-7}}, {}, "fraction"),
+    "crack_closure": ({"crack_closure": {"fraction": 0.2, "aperture": 3e-7}}, {}, "fraction"),
     "rate_dependence": ({"rate_dependence": {"c": 0.2, "rate0": 1.0}}, {}, "c"),
     "flaw_filling": ({"flaw_filling": {"fill_strength": 0.3, "fill_stiffness": 0.5}}, {}, "fill_strength"),
     "rolling_resistance": ({"rolling_resistance": {"mu_r": 0.2}}, {}, "mu_r"),

@@ -151,6 +151,13 @@ def _residual_summary(obj, r, top=6, threshold=2.0):
     return out
 
 
+LEVEL_OBS = ("peak_strength", "tensile_strength", "E_t50")
+
+
+def rec_error(rec):
+    return rec["error"]
+
+
 def base_jacobian(sess, base, bspace):
     """Fresh finite-difference Jacobian of the base parameters at the calibrated point (the start of every
     effect's fit)."""
@@ -182,10 +189,46 @@ def prepare_fits(sess, base, Jb, zb, groups, probe_u=0.6, trials=2):
         states.append(st)
     sess.runner.phase = "probes"
     outs = sess.ev.evaluate(states, "probes") if states else []
-    res = []
+    recs = [sess.record(st, out) for st, out in zip(states, outs)]
     nb = len(zb)
-    for g, st, out in zip(groups, states, outs):
-        rec = sess.record(st, out)
+    # level adaptation: an effect that moves the overall strength or stiffness a lot (microcracks, a weak
+    # tail of strengths) needs the base to follow before its shape can be judged: `level_steps` (1)
+    # Gauss-Newton steps of the base parameters on the "level" observables only (peak and tensile
+    # strengths, E_t50) with the base Jacobian's rows (Broyden-updated), all probes in one batch per step;
+    # a step is kept when it lowers the probe's error.
+    level = np.array([o in LEVEL_OBS for _t, o, _v, _u, _w in sess.obj.entries])
+    adapt = int(s.diagnose_cfg.get("level_steps", 1))
+    Js = [Jb.copy() for _ in recs]
+    if nb and level.any() and adapt > 0:
+        from .optimize import _solve
+        space_b = Space(s, base["state"], base=True)
+        for step in range(adapt):
+            todo, new_states = [], []
+            for k, rec in enumerate(recs):
+                if any(not x.get("ok") for r in rec["results"] for x in r):
+                    continue
+                rw = sess.obj.weighted(rec["r"])
+                zc = space_b.to_z(rec["state"])
+                dz = _solve(Js[k][level], rw[level], zc, 1e-3, 0.5)
+                if np.max(np.abs(dz)) < 0.005:
+                    continue
+                st = copy.deepcopy(rec["state"])
+                st["base"] = space_b.to_state(np.clip(zc + dz, 0, 1))["base"]
+                todo.append((k, dz, rw))
+                new_states.append(st)
+            if not new_states:
+                break
+            sess.runner.phase = "probes, base adapted"
+            outs2 = sess.ev.evaluate(new_states, f"probes, base adapted ({step + 1})")
+            for (k, dz, rw), st, out in zip(todo, new_states, outs2):
+                nrec = sess.record(st, out)
+                rwn = sess.obj.weighted(nrec["r"])
+                Js[k] = Js[k] + np.outer((rwn - rw) - Js[k] @ dz, dz) / float(dz @ dz)
+                if nrec["error"] < rec_error(recs[k]):
+                    recs[k] = nrec
+    res = []
+    for k, (g, st, rec) in enumerate(zip(groups, states, recs)):
+        st = rec["state"]
         item = {"group": g, "probe": rec, "lm": None, "failed": None}
         bad = [x.get("error") for r in rec["results"] for x in r if not x.get("ok")]
         if bad:
@@ -196,7 +239,7 @@ def prepare_fits(sess, base, Jb, zb, groups, probe_u=0.6, trials=2):
             z0 = space.to_z(st)
             J0 = np.zeros((len(rec["r"]), len(z0)))
             if nb:
-                J0[:, :nb] = Jb
+                J0[:, :nb] = Js[k]
             item["lm"] = LM(sess.ev, space, z0, (rec["r"], rec["sim"], rec["results"]), J0, sess.h, sess.max_step,
                             0.01, "fit " + "+".join(g), sess.log, trials=trials)
         res.append(item)

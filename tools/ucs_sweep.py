@@ -1,0 +1,133 @@
+#!/usr/bin/python3
+"""Run the reference study's dip-angle sweep and tabulate it.
+
+    /usr/bin/python3 tools/ucs_sweep.py [--res quick|full] [--seed 7] [-j 2] [-o OUT] [--cleave build/cleave]
+                                        [--angles 0,15,...,intact] [--plots]
+
+Runs examples/ucs_flaw/in.ucs once per dip angle (0..90 degrees) and for the intact specimen, each in
+OUT/a<angle>/, at most J at once, then writes OUT/results.csv with the columns
+dip_angle_deg,peak_strength_MPa,peak_strain_percent,E_GPa,n_cracks,n_tensile,n_shear,n_bonds,n_broken,damage_D
+(E is the tangent modulus at 50 % of the peak; counts are taken at the end of the run), OUT/results.md
+(the same next to the paper's Table 4 and the measured values) and, with --plots, the pictures:
+all stress-strain curves, strength/modulus/strain/Kd against dip angle, and per specimen the crack map,
+force chains, displacement field and the energy terms.
+"""
+import argparse
+import concurrent.futures as cf
+import csv
+import os
+import subprocess
+import sys
+import time
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.dirname(HERE)
+sys.path.insert(0, HERE)
+
+from cleave_post import logfile, observables, plots  # noqa: E402
+
+ANGLES = ["0", "15", "30", "45", "60", "75", "90", "intact"]
+COLUMNS = ["dip_angle_deg", "peak_strength_MPa", "peak_strain_percent", "E_GPa", "n_cracks", "n_tensile",
+           "n_shear", "n_bonds", "n_broken", "damage_D"]
+SHARED = os.path.join(ROOT, "..", "shared", "data", "red_sandstone")
+# The paper's Table 4 and the measurements (copied so the tool runs without ../shared).
+PAPER = {"0": 46.54, "15": 52.89, "30": 52.63, "45": 56.81, "60": 65.80, "75": 70.63, "90": 72.07, "intact": 78.73}
+LAB = {"0": 80.43 * (1 - 0.533), "90": 80.43 * (1 - 0.056), "intact": 80.43}
+
+
+def run_one(cleave, deck, angle, res, seed, out, extra):
+    d = os.path.join(out, f"a{angle}")
+    os.makedirs(d, exist_ok=True)
+    cmd = [cleave, "-in", deck, "-var", "alpha", angle, "-var", "res", res, "-var", "seed", str(seed),
+           "-log", "log.cleave", "-screen", "none"] + extra
+    t0 = time.time()
+    r = subprocess.run(cmd, cwd=d, capture_output=True, text=True, env=dict(os.environ, OMP_NUM_THREADS="1"))
+    if r.returncode != 0:
+        raise RuntimeError(f"alpha={angle}: cleave failed ({r.returncode}): {r.stderr.strip()}")
+    return angle, d, time.time() - t0
+
+
+def row_for(angle, d):
+    t = logfile.thermo(os.path.join(d, "log.cleave"), ["v_strain", "v_stress", "nbroken"])
+    e, s = t["v_strain"], t["v_stress"]
+    sc, ec, _ = observables.peak(e, s)
+    E = observables.tangent_modulus(e, s)
+    last = {k: t[k][-1] for k in ("nbond", "nbroken", "ntensile", "nshear", "damage")}
+    return {"dip_angle_deg": angle, "peak_strength_MPa": f"{sc / 1e6:.3f}", "peak_strain_percent": f"{100 * ec:.4f}",
+            "E_GPa": f"{E / 1e9:.3f}", "n_cracks": int(last["nbroken"]), "n_tensile": int(last["ntensile"]),
+            "n_shear": int(last["nshear"]), "n_bonds": int(last["nbond"] + last["nbroken"]),
+            "n_broken": int(last["nbroken"]), "damage_D": f"{last['damage']:.5f}"}
+
+
+def markdown(rows):
+    out = ["| dip angle | cleave peak (MPa) | paper PFC2D (MPa) | measured (MPa) | cleave peak strain (%) | "
+           "cleave E (GPa) | cracks (tensile/shear) | D |", "|---|---|---|---|---|---|---|---|"]
+    for r in rows:
+        a = r["dip_angle_deg"]
+        lab = f"{LAB[a]:.2f}" if a in LAB else "-"
+        out.append(f"| {a} | {r['peak_strength_MPa']} | {PAPER.get(a, '-')} | {lab} | {r['peak_strain_percent']} | "
+                   f"{r['E_GPa']} | {r['n_cracks']} ({r['n_tensile']}/{r['n_shear']}) | {r['damage_D']} |")
+    return "\n".join(out) + "\n"
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("--res", default="quick", choices=["quick", "full"])
+    ap.add_argument("--seed", type=int, default=7)
+    ap.add_argument("-j", type=int, default=2)
+    ap.add_argument("-o", default="sweep")
+    ap.add_argument("--cleave", default=os.environ.get("CLEAVE_BINARY", os.path.join(ROOT, "build", "cleave")))
+    ap.add_argument("--angles", default=",".join(ANGLES))
+    ap.add_argument("--plots", action="store_true")
+    ap.add_argument("--var", nargs=2, action="append", default=[], metavar=("NAME", "VALUE"),
+                    help="extra -var for every run (e.g. a parameter override)")
+    a = ap.parse_args()
+    deck = os.path.join(ROOT, "examples", "ucs_flaw", "in.ucs")
+    out = os.path.abspath(a.o)
+    os.makedirs(out, exist_ok=True)
+    extra = [x for nv in a.var for x in ("-var", nv[0], nv[1])]
+    angles = a.angles.split(",")
+    t0 = time.time()
+    dirs = {}
+    with cf.ThreadPoolExecutor(max_workers=a.j) as ex:
+        futs = [ex.submit(run_one, a.cleave, deck, ang, a.res, a.seed, out, extra) for ang in angles]
+        for n, f in enumerate(cf.as_completed(futs), 1):
+            ang, d, dt = f.result()
+            dirs[ang] = d
+            left = (time.time() - t0) / n * (len(angles) - n) / max(1, a.j) * a.j
+            print(f"  [{n}/{len(angles)}] alpha={ang} done in {dt:.0f} s, about {left:.0f} s left", flush=True)
+    rows = [row_for(ang, dirs[ang]) for ang in angles]
+    with open(os.path.join(out, "results.csv"), "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=COLUMNS)
+        w.writeheader()
+        w.writerows(rows)
+    with open(os.path.join(out, "results.md"), "w") as f:
+        f.write(markdown(rows))
+    print(markdown(rows))
+    if a.plots:
+        py = [sys.executable, os.path.join(HERE, "cleave_plot.py")]
+        logs = [os.path.join(dirs[ang], "log.cleave") for ang in angles]
+        subprocess.run(py + ["stress-strain"] + logs + sum([["--label", f"{x}" + ("" if x == "intact" else " deg")]
+                                                            for x in angles], []) +
+                       ["-o", os.path.join(out, "stress_strain.png")], check=True)
+        paper = os.path.join(SHARED, "pfc2d_results.csv")
+        lab = os.path.join(SHARED, "lab_properties.yaml")
+        sw = ["sweep", os.path.join(out, "results.csv"), "-o", os.path.join(out, "sweep")]
+        if os.path.exists(paper):
+            sw += ["--paper", paper, "--lab", lab]
+        subprocess.run(py + sw, check=True)
+        for ang in angles:
+            d = dirs[ang]
+            parts = os.path.join(d, "final_particles.dump")
+            subprocess.run(py + ["cracks", os.path.join(d, "final_cracks.dump"), "--particles", parts,
+                                 "-o", os.path.join(out, f"cracks_{ang}.png")], check=True)
+            subprocess.run(py + ["displacement", parts, "-o", os.path.join(out, f"displacement_{ang}.png")], check=True)
+            subprocess.run(py + ["forces", os.path.join(d, "final_contacts.dump"), "--particles", parts,
+                                 "-o", os.path.join(out, f"forces_{ang}.png")], check=True)
+            subprocess.run(py + ["energy", os.path.join(d, "log.cleave"), "-o", os.path.join(out, f"energy_{ang}.png")],
+                           check=True)
+    print(f"sweep done in {time.time() - t0:.0f} s: {out}/results.csv")
+
+
+if __name__ == "__main__":
+    main()
