@@ -37,7 +37,7 @@ test-sanitize:
 demo: setup
 	$(MAKE) build
 	cd examples/ucs_flaw && ../../build/cleave -in in.ucs -var alpha 45 -var res quick
-	$(PY) tools/cleave_plot.py stress-strain examples/ucs_flaw/log.cleave -o examples/ucs_flaw/demo_stress_strain.png || true
+	$(PY) tools/cleave_plot.py stress-strain examples/ucs_flaw/log.cleave -o examples/ucs_flaw/demo_stress_strain.png
 
 bench: setup
 	cmake -S . -B build-bench -DCMAKE_BUILD_TYPE=Release -DCLEAVE_BENCH=ON -DCLEAVE_TESTS=OFF

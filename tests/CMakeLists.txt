@@ -21,7 +21,11 @@ file(GLOB CLEAVE_DECK_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/decks/
 foreach(t ${CLEAVE_DECK_TESTS})
   get_filename_component(n ${t} NAME_WE)
   add_test(NAME deck_${n} COMMAND /usr/bin/python3 ${t} $<TARGET_FILE:cleave>)
-  set_tests_properties(deck_${n} PROPERTIES TIMEOUT 900 WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  set_tests_properties(deck_${n} PROPERTIES TIMEOUT 1500 WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  # Whole-specimen runs are too slow under the sanitizers; `make test-sanitize` skips label `slow`.
+  if(n MATCHES "test_(examples|study|bonded_specimen|tools|formats)")
+    set_tests_properties(deck_${n} PROPERTIES LABELS slow)
+  endif()
 endforeach()
 
 # Fuzz corpus replay: the libFuzzer harnesses of tests/fuzz built as plain programs (-DCLEAVE_FUZZ_REPLAY

@@ -1,0 +1,62 @@
+#!/usr/bin/python3
+"""The shipped examples run (at quick resolution) and give well-formed, physically sane output.
+
+ucs_flaw via tools/ucs_sweep.py for alpha = 0 and intact: results.csv has the documented columns,
+tensile cracks outnumber shear cracks, the run passed its peak, and the energy balance closes to 1 %
+of the boundary work. Honest scope: the dip-angle trend of the paper is NOT asserted here, because
+the quick resolution does not resolve the 1 mm flaw (see examples/ucs_flaw/README.md).
+Run: /usr/bin/python3 tests/decks/test_examples.py path/to/cleave
+"""
+import csv
+import os
+import subprocess
+import sys
+import tempfile
+
+ROOT = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..")
+sys.path.insert(0, os.path.join(ROOT, "tools"))
+from cleave_post import logfile  # noqa: E402
+
+COLUMNS = ["dip_angle_deg", "peak_strength_MPa", "peak_strain_percent", "E_GPa", "n_cracks", "n_tensile",
+           "n_shear", "n_bonds", "n_broken", "damage_D"]
+
+
+def main():
+    cleave = os.path.abspath(sys.argv[1])
+    passed, failed = 0, []
+
+    def check(name, ok, detail=""):
+        nonlocal passed
+        if ok:
+            passed += 1
+        else:
+            failed.append(f"{name}: {detail}")
+
+    with tempfile.TemporaryDirectory() as tmp:
+        r = subprocess.run(["/usr/bin/python3", os.path.join(ROOT, "tools", "ucs_sweep.py"), "--res", "quick",
+                            "--angles", "0,intact", "-j", "2", "-o", tmp, "--cleave", cleave],
+                           capture_output=True, text=True, timeout=1500)
+        check("sweep tool runs", r.returncode == 0, r.stderr[-2000:])
+        if r.returncode == 0:
+            with open(os.path.join(tmp, "results.csv")) as f:
+                rows = list(csv.DictReader(f))
+            check("results.csv columns", rows and list(rows[0].keys()) == COLUMNS, str(rows[:1]))
+            check("results.csv rows", [x["dip_angle_deg"] for x in rows] == ["0", "intact"], str(rows))
+            for row in rows:
+                a = row["dip_angle_deg"]
+                check(f"{a}: tensile cracks outnumber shear", int(row["n_tensile"]) > int(row["n_shear"]), str(row))
+                check(f"{a}: cracks = broken bonds", int(row["n_cracks"]) == int(row["n_broken"]), str(row))
+                check(f"{a}: peak strength positive", float(row["peak_strength_MPa"]) > 1, str(row))
+                t = logfile.thermo(os.path.join(tmp, f"a{a}", "log.cleave"), ["v_stress", "ebalance"], block=0)
+                wb = t["ebound"]
+                worst = max(abs(t["ebalance"][i]) / wb[i] for i in range(len(wb)) if wb[i] > 1e-3 * max(wb))
+                check(f"{a}: energy balance within 1 %", worst < 0.01, f"{worst:.4f}")
+                check(f"{a}: run passed its peak", t["v_stress"][-1] < 0.7 * max(t["v_stress"]), "")
+    for f in failed:
+        print("FAIL", f)
+    print(f"{passed} passed, {len(failed)} failed")
+    return 1 if failed else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
