@@ -125,7 +125,8 @@ void Thermo::header(Simulation& sim) {
     else if (name == "ke") name = "KinEng";
     else if (name == "dt") name = "Dt";
     else if (name == "elapsed") name = "Elapsed";
-    h += c == 0 ? fmt::format("{:>10}", name) : fmt::format(" {:>14}", name);
+    // The header starts at column 0 with "Step": LAMMPS's python LogFile only recognises that.
+    h += c == 0 ? fmt::format("{:<10}", name) : fmt::format(" {:>14}", name);
   }
   sim.message(h);
   last_row_step = -1;
