@@ -10,7 +10,7 @@ model:
   # disks (a few hundred), a flaw at least 1.2 mm wide (one particle diameter) so that it is a real gap.
   geometry_scale: 0.4
   min_flaw_width: 1.2mm
-  vars: {rmin: 0.6mm, porosity: 0.21}
+  vars: {rmin: 0.6mm, porosity: 0.2}
   loading: {platen_speed: 0.1}                  # quasi-static (all tests at the same rate)
 free:
   pb_emod: {min: 2GPa, max: 100GPa, log: true}

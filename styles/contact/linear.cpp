@@ -27,6 +27,7 @@ struct LinearKernel {
   double kn, ks, emod, kratio, mu, beta;
   bool d2;
   double thickness;
+  double mu_r = 0.0;  // rolling-resistance coefficient (0: off)
 
   inline double kn_of(double ri, double rj) const {
     if (!emod_form) return kn;
@@ -51,7 +52,7 @@ struct LinearKernel {
 class ContactLinear : public ContactStyle {
  public:
   static constexpr const char* doc =
-      "contact_style linear kn KN ks KS friction MU [damp_normal BETA] | "
+      "contact_style linear kn KN ks KS friction MU [damp_normal BETA] [rolling MU_R] | "
       "contact_style linear emod E kratio K friction MU [damp_normal BETA]  "
       "(PFC linear model: Fn = kn overlap, incremental shear spring with Coulomb slip; emod: kn = A E / (ri + rj), "
       "A = 2 min(r) t in 2D, pi min(r)^2 in 3D, ks = kn / K; damp_normal: fraction of critical normal damping)";
@@ -62,7 +63,8 @@ class ContactLinear : public ContactStyle {
     k_ = LinearKernel{false, 0, 0, 0, 0, 0, 0, a.sim.domain.dimension == 2, a.sim.domain.thickness};
     if (ar.done()) a.cmd.fail("linear: expected `kn KN ks KS friction MU` or `emod E kratio K friction MU`");
     while (!ar.done()) {
-      std::string kw = ar.keyword({"kn", "ks", "emod", "kratio", "friction", "damp_normal"});
+      std::string kw = ar.keyword({"kn", "ks", "emod", "kratio", "friction", "damp_normal", "rolling"});
+      if (kw == "rolling") { k_.mu_r = ar.number("rolling resistance coefficient", Quantity::None, Check::NonNegative); continue; }
       if (kw == "kn") { k_.kn = ar.number("kn", Quantity::Stiffness, Check::Positive); have_kn = true; }
       else if (kw == "ks") { k_.ks = ar.number("ks", Quantity::Stiffness, Check::NonNegative); have_ks = true; }
       else if (kw == "emod") { k_.emod = ar.number("emod", Quantity::Stress, Check::Positive); have_e = true; }
@@ -85,7 +87,7 @@ class ContactLinear : public ContactStyle {
     if (!have_mu) a.cmd.fail("linear: missing `friction MU` (use `friction 0` for frictionless contacts)");
   }
 
-  int history_size() const override { return k_.beta > 0.0 ? 4 : 3; }
+  int history_size() const override { return (k_.beta > 0.0 ? 4 : 3) + (k_.mu_r > 0.0 ? 3 : 0); }
 
   void compute(Simulation& sim) override {
     // The dimension and thickness are read at every step: `thickness` may come after contact_style.

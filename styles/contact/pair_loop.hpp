@@ -51,7 +51,10 @@ void pair_loop(Simulation& sim, const Kernel& law) {
   auto& nl = sim.neighbor;
   const Domain& dom = sim.domain;
   const int hs = nl.hsize;
-  const bool has_fd = hs >= 4;
+  // History: [Fs(3)] [+ previous dashpot force (1)] [+ rolling moment (3) when law.mu_r > 0].
+  const bool has_roll = law.mu_r > 0.0;
+  const bool has_fd = hs - (has_roll ? 3 : 0) >= 4;
+  const int roll_at = has_fd ? 4 : 3;
   const bool update = !setup_call(sim);
   const bool tally = sim.energy.tally;
   const double dt = sim.dt;
@@ -172,6 +175,42 @@ void pair_loop(Simulation& sim, const Kernel& law) {
         TX[j] -= rj * mx; TY[j] -= rj * my;
       }
       if (tally) e_strain += L.strain + (ks > 0.0 ? 0.5 * (sx * sx + sy * sy + sz * sz) / ks : 0.0);
+
+      // Rolling resistance (PFC's rolling-resistance linear model): an incremental moment
+      // Mr -= kr (w_j - w_i)_bending dt with kr = ks Rbar^2, Rbar = ri rj / (ri + rj), capped at
+      // mu_r Rbar Fn; +Mr acts on j, -Mr on i. Work beyond the cap is slip dissipation.
+      if (has_roll) {
+        double* m = h + roll_at;
+        const double rb = ri * rj / rsum, kr = ks * rb * rb;
+        double dwx = D2 ? 0.0 : WX[j] - WX[i], dwy = D2 ? 0.0 : WY[j] - WY[i], dwz = WZ[j] - WZ[i];
+        double mx = D2 ? 0.0 : m[0], my = D2 ? 0.0 : m[1], mz = m[2];
+        if constexpr (!D2) {  // bending only: no twist about the normal; keep the moment in the plane
+          const double wn = dwx * nx + dwy * ny + dwz * nz;
+          dwx -= wn * nx; dwy -= wn * ny; dwz -= wn * nz;
+          const double m2 = mx * mx + my * my + mz * mz, mn = mx * nx + my * ny + mz * nz;
+          if (m2 > 0.0 && update) {
+            mx -= mn * nx; my -= mn * ny; mz -= mn * nz;
+            const double p2 = mx * mx + my * my + mz * mz;
+            if (p2 > 0.0) { const double sc = std::sqrt(m2 / p2); mx *= sc; my *= sc; mz *= sc; }
+          }
+        }
+        if (update) {
+          const double ox = mx, oy = my, oz = mz, o2 = mx * mx + my * my + mz * mz;
+          mx -= kr * dwx * dt; my -= kr * dwy * dt; mz -= kr * dwz * dt;
+          const double mmax = law.mu_r * rb * L.fn;
+          const double m2 = mx * mx + my * my + mz * mz;
+          if (m2 > mmax * mmax) {
+            const double sc = mmax > 0.0 ? mmax / std::sqrt(m2) : 0.0;
+            mx *= sc; my *= sc; mz *= sc;
+            const double w = -0.5 * ((ox + mx) * dwx + (oy + my) * dwy + (oz + mz) * dwz) * dt;
+            e_slip += w - (kr > 0.0 ? 0.5 * (mx * mx + my * my + mz * mz - o2) / kr : 0.0);
+          }
+        }
+        m[0] = mx; m[1] = my; m[2] = mz;
+        TZ[j] += mz; TZ[i] -= mz;
+        if constexpr (!D2) { TX[j] += mx; TY[j] += my; TX[i] -= mx; TY[i] -= my; }
+        if (tally && kr > 0.0) e_strain += 0.5 * (mx * mx + my * my + mz * mz) / kr;
+      }
     }
   }
   sim.energy.slip += e_slip;

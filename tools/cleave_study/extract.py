@@ -156,9 +156,14 @@ def observables(kind, curve):
 
 def uses_lateral(test):
     """Whether the lateral strain enters the extraction of a test (for its measured and its simulated
-    curve alike): when the measured curve has one and the specimen has no flaw (side gauges on a flawed
-    specimen measure the opening of the flaw, not the Poisson effect)."""
-    return test.curve is not None and test.curve.get("lateral") is not None and test.flaw is None
+    curve alike): when the measured curve has one (or, without a curve, the results give a Poisson's ratio)
+    and the specimen has no flaw (side gauges on a flawed specimen measure the opening of the flaw, not the
+    Poisson effect)."""
+    if test.flaw is not None:
+        return False
+    if test.curve is not None:
+        return test.curve.get("lateral") is not None
+    return "poisson" in test.scalars  # a measured Poisson's ratio without a curve: the model's from its gauges
 
 
 def uses_cracks(test):

@@ -76,6 +76,10 @@ class Runner:
         self._lock = threading.Lock()
         self.phase = ""
         self._failed = {}
+        # N runs at once, one thread each: an OpenMP build left to itself would start a team per run and
+        # oversubscribe the cores (measured: 10-15x slower on 2 cores with 2 runs at once)
+        self.env = dict(os.environ)
+        self.env.setdefault("OMP_NUM_THREADS", "1")
 
     # ---------- deck variables ----------
     def base_vars(self, st):
@@ -165,7 +169,7 @@ class Runner:
             try:
                 t0 = time.time()
                 with open(os.path.join(d, "stderr.txt"), "w+") as ferr:
-                    p = subprocess.Popen(cmd, cwd=d, stdout=subprocess.DEVNULL, stderr=ferr)
+                    p = subprocess.Popen(cmd, cwd=d, stdout=subprocess.DEVNULL, stderr=ferr, env=self.env)
                     cpu = math.nan
                     timer = threading.Timer(self.timeout, p.kill)  # a run that hangs is killed
                     timer.start()

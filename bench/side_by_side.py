@@ -1,0 +1,165 @@
+#!/usr/bin/python3
+"""Side-by-side throughput: cleave vs Debian DEM peers on ONE packing (issue 6).
+
+  /usr/bin/python3 bench/side_by_side.py [--steps N] [--bonded-steps N] [--repeat 3]
+        [--peers lammps,liggghts,yade,esys] [--cleave PATH] [--no-install]
+
+1. cleave makes one packing (bench/peers/in.cleave_pack: 20,000 disks in 50 mm x 100 mm, radii
+   0.2-0.3 mm, porosity 0.21, `overlaps keep` so contacts exist) and writes it with write_data.
+2. cleave runs it with read_data (bench/peers/in.cleave_readdata): granular with -threads 1, bonded
+   (create_bonds gap 0.02 mm) with -threads 1 and -threads 2.
+3. Each peer that is installed (or installable with apt-get, time-limited) runs the same data file,
+   linear Hooke kn 1e8 / ks 0.5e8 / friction 0.4, walls closing at 0.1 m/s each, dt 5e-9 s, the same
+   step count.  Peers that cannot be run are listed with the reason.
+Timing is the engine's own 'Loop time' (run loop only, setup excluded).  Medians over --repeat runs.
+"""
+import argparse, os, re, shutil, statistics, subprocess, sys, tempfile, time
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+PEERS_DIR = os.path.join(HERE, "peers")
+ROOT = os.path.dirname(HERE)
+APT = {"lammps": ("lammps", "lmp"), "liggghts": ("liggghts", "liggghts"),
+       "yade": ("yade", "yade"), "esys": ("esys-particle", "esysparticle")}
+LOOP = re.compile(r"Loop time of ([0-9.eE+-]+) on (\d+) procs for (\d+) steps with (\d+) atoms")
+
+
+def sh(cmd, cwd, timeout=600, env=None):
+    t0 = time.time()
+    p = subprocess.run(cmd, cwd=cwd, capture_output=True, text=True, timeout=timeout, env=env)
+    return p.returncode, p.stdout + p.stderr, time.time() - t0
+
+
+def ensure(peer, install, notes):
+    pkg, exe = APT[peer]
+    if shutil.which(exe):
+        return shutil.which(exe)
+    if not install:
+        notes.append(f"{peer}: not installed ({exe} missing), --no-install given")
+        return None
+    try:
+        rc, out, _ = sh(["apt-get", "install", "-y", pkg], cwd="/", timeout=600)
+    except subprocess.TimeoutExpired:
+        notes.append(f"{peer}: apt-get install {pkg} timed out (600 s), skipped")
+        return None
+    if rc != 0 or not shutil.which(exe):
+        notes.append(f"{peer}: apt-get install {pkg} failed (rc {rc}), skipped: " + out.strip().splitlines()[-1][:120])
+        return None
+    return shutil.which(exe)
+
+
+def thermo_rows(out, ncols):
+    """Numeric thermo rows with ncols columns (first = step)."""
+    rows = []
+    for line in out.splitlines():
+        f = line.split()
+        if len(f) == ncols:
+            try:
+                rows.append([float(x) for x in f])
+            except ValueError:
+                pass
+    return rows
+
+
+def run_cleave(exe, data, mode, steps, threads, wd):
+    deck = os.path.join(PEERS_DIR, "in.cleave_readdata")
+    rc, out, wall = sh([exe, "-in", deck, "-var", "data", data, "-var", "mode", mode, "-var", "steps",
+                        str(steps), "-threads", str(threads), "-log", "none"], cwd=wd)
+    m = LOOP.search(out)
+    if rc != 0 or not m:
+        raise RuntimeError("cleave failed:\n" + out[-2000:])
+    rows = thermo_rows(out, 6)   # step atoms ncontact nbond cpu spcpu
+    t, n = float(m.group(1)), int(m.group(4))
+    return dict(t=t, n=n, steps=int(m.group(3)), c0=rows[0][2], c1=rows[-1][2], b0=rows[0][3], b1=rows[-1][3])
+
+
+def run_lammps_like(exe, deck, data, steps, wd, nprocs=1):
+    cmd = [exe, "-in", deck, "-var", "data", data, "-var", "steps", str(steps), "-log", "none"]
+    if nprocs > 1:
+        cmd = ["mpirun", "--allow-run-as-root", "--oversubscribe", "-np", str(nprocs)] + cmd
+    env = dict(os.environ, OMP_NUM_THREADS="1")
+    rc, out, wall = sh(cmd, cwd=wd, env=env)
+    m = LOOP.search(out)
+    if rc != 0 or not m:
+        raise RuntimeError(f"{exe} failed:\n" + out[-2000:])
+    rows = thermo_rows(out, 4)   # step atoms v_nc cpu
+    return dict(t=float(m.group(1)), n=int(m.group(4)), steps=int(m.group(3)),
+                c0=rows[0][2], c1=rows[-1][2], b0=0, b1=0)
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--steps", type=int, default=300, help="granular steps (contact-rich window)")
+    ap.add_argument("--bonded-steps", type=int, default=None, help="bonded steps (default = --steps)")
+    ap.add_argument("--repeat", type=int, default=3)
+    ap.add_argument("--peers", default="lammps,liggghts,yade,esys")
+    ap.add_argument("--cleave", default=None)
+    ap.add_argument("--no-install", action="store_true")
+    a = ap.parse_args()
+    bsteps = a.bonded_steps or a.steps
+    exe = a.cleave or next((p for p in (os.path.join(ROOT, "build", "cleave"), "/tmp/build-bench/cleave")
+                            if os.path.exists(p)), None)
+    if not exe:
+        sys.exit("no cleave binary: build it or pass --cleave")
+    wd = tempfile.mkdtemp(prefix="sbs-")
+    data = os.path.join(wd, "pack.data")
+    rc, out, _ = sh([exe, "-in", os.path.join(PEERS_DIR, "in.cleave_pack"), "-var", "out", data, "-log", "none"], cwd=wd)
+    if rc != 0:
+        sys.exit("packing failed:\n" + out)
+    print([l for l in out.splitlines() if l.startswith("create_particles")][0])
+    print("uptime:", subprocess.run(["uptime"], capture_output=True, text=True).stdout.strip())
+
+    results, notes = {}, []   # name -> list of run dicts
+
+    def rep(name, fn):
+        runs = []
+        for i in range(a.repeat):
+            r = fn()
+            r["ps"] = r["n"] * r["steps"] / r["t"]
+            runs.append(r)
+            print(f"  {name:28s} run {i+1}: {r['ps']:.3e} particle-steps/s  ({r['t']:.2f} s)", flush=True)
+        results[name] = runs
+
+    rep("cleave granular 1t", lambda: run_cleave(exe, data, "granular", a.steps, 1, wd))
+    peers = [p.strip() for p in a.peers.split(",") if p.strip()]
+    if "lammps" in peers:
+        lmp = ensure("lammps", not a.no_install, notes)
+        if lmp:
+            deck = os.path.join(PEERS_DIR, "in.lammps_granular")
+            rep("lammps granular 1 rank", lambda: run_lammps_like(lmp, deck, data, a.steps, wd))
+    rep("cleave bonded 1t", lambda: run_cleave(exe, data, "bonded", bsteps, 1, wd))
+    rep("cleave bonded 2t", lambda: run_cleave(exe, data, "bonded", bsteps, 2, wd))
+    if "liggghts" in peers:
+        lig = ensure("liggghts", not a.no_install, notes)
+        deck = os.path.join(PEERS_DIR, "in.liggghts_granular")
+        if lig and os.path.exists(deck):
+            try:
+                rep("liggghts granular 1 rank", lambda: run_lammps_like(lig, deck, data, a.steps, wd))
+            except RuntimeError as e:
+                notes.append("liggghts: run failed: " + str(e).splitlines()[-1][:150])
+        elif lig:
+            notes.append("liggghts: installed, but no deck bench/peers/in.liggghts_granular yet")
+    for p in ("yade", "esys"):
+        if p in peers:
+            notes.append(f"{p}: not run: no bonded/granular driver script for this packing yet "
+                         "(bench/peers has none); reported as not measured")
+
+    med = {k: statistics.median(r["ps"] for r in v) for k, v in results.items()}
+    print(f"\n| run | steps | particles | contacts start -> end | bonds start -> end | median particle-steps/s | cleave/peer |")
+    print("|---|---|---|---|---|---|---|")
+    for k, v in results.items():
+        r0 = v[0]
+        ratio = ""
+        if not k.startswith("cleave"):
+            ref = "cleave granular 1t" if "granular" in k else "cleave bonded 1t"
+            ratio = f"{med[ref] / med[k]:.2f}"
+        elif k == "cleave bonded 2t":
+            ratio = f"2t/1t = {med[k] / med['cleave bonded 1t']:.2f}"
+        print(f"| {k} | {r0['steps']} | {r0['n']} | {r0['c0']:.0f} -> {r0['c1']:.0f} | {r0['b0']:.0f} -> {r0['b1']:.0f} "
+              f"| {med[k]:.3e} | {ratio} |")
+    for n in notes:
+        print("- " + n)
+    print("uptime:", subprocess.run(["uptime"], capture_output=True, text=True).stdout.strip())
+
+
+if __name__ == "__main__":
+    main()
