@@ -3,6 +3,7 @@
 
   /usr/bin/python3 bench/side_by_side.py [--steps N] [--bonded-steps N] [--repeat 3]
         [--peers lammps,liggghts,yade,esys] [--cleave PATH] [--no-install]
+        [--omp-wait-policy default|active|passive]
 
 1. cleave makes one packing (bench/peers/in.cleave_pack: 20,000 disks in 50 mm x 100 mm, radii
    0.2-0.3 mm, porosity 0.21, `overlaps keep` so contacts exist) and writes it with write_data.
@@ -60,10 +61,33 @@ def thermo_rows(out, ncols):
     return rows
 
 
+def mass_match(src, dst, thickness=1.0):
+    """LAMMPS/LIGGGHTS give a 2D 'sphere' the mass 4/3 pi r^3 rho; cleave gives a disk pi r^2 t rho
+    (t = thickness, 1 m by default).  Rescale each density so that every particle has cleave's mass
+    (otherwise the peers' particles are ~3000x lighter and the packing flies apart in a few steps)."""
+    out, in_atoms = [], False
+    for line in open(src):
+        f = line.split()
+        if line.startswith("Atoms"):
+            in_atoms = True
+        elif f and f[0][0].isalpha():
+            in_atoms = False
+        if in_atoms and len(f) >= 7 and f[0].isdigit():
+            d, rho = float(f[2]), float(f[3])
+            f[3] = repr(rho * thickness * 1.5 / d)   # pi r^2 t rho = 4/3 pi r^3 rho'
+            line = " ".join(f) + "\n"
+        out.append(line)
+    open(dst, "w").writelines(out)
+
+
+OMP_ENV = {}
+
+
 def run_cleave(exe, data, mode, steps, threads, wd):
     deck = os.path.join(PEERS_DIR, "in.cleave_readdata")
     rc, out, wall = sh([exe, "-in", deck, "-var", "data", data, "-var", "mode", mode, "-var", "steps",
-                        str(steps), "-threads", str(threads), "-log", "none"], cwd=wd)
+                        str(steps), "-threads", str(threads), "-log", "none"], cwd=wd,
+                       env=dict(os.environ, **OMP_ENV))
     m = LOOP.search(out)
     if rc != 0 or not m:
         raise RuntimeError("cleave failed:\n" + out[-2000:])
@@ -94,7 +118,12 @@ def main():
     ap.add_argument("--peers", default="lammps,liggghts,yade,esys")
     ap.add_argument("--cleave", default=None)
     ap.add_argument("--no-install", action="store_true")
+    ap.add_argument("--omp-wait-policy", choices=["default", "active", "passive"], default="default",
+                    help="OMP_WAIT_POLICY for cleave runs (passive avoids spinning on a loaded machine)")
     a = ap.parse_args()
+    if a.omp_wait_policy != "default":
+        OMP_ENV["OMP_WAIT_POLICY"] = a.omp_wait_policy
+    print("cleave OMP_WAIT_POLICY:", OMP_ENV.get("OMP_WAIT_POLICY", "(unset: libgomp default)"))
     bsteps = a.bonded_steps or a.steps
     exe = a.cleave or next((p for p in (os.path.join(ROOT, "build", "cleave"), "/tmp/build-bench/cleave")
                             if os.path.exists(p)), None)
@@ -106,6 +135,8 @@ def main():
     if rc != 0:
         sys.exit("packing failed:\n" + out)
     print([l for l in out.splitlines() if l.startswith("create_particles")][0])
+    peer_data = os.path.join(wd, "pack_peer.data")
+    mass_match(data, peer_data)
     print("uptime:", subprocess.run(["uptime"], capture_output=True, text=True).stdout.strip())
 
     results, notes = {}, []   # name -> list of run dicts
@@ -125,7 +156,7 @@ def main():
         lmp = ensure("lammps", not a.no_install, notes)
         if lmp:
             deck = os.path.join(PEERS_DIR, "in.lammps_granular")
-            rep("lammps granular 1 rank", lambda: run_lammps_like(lmp, deck, data, a.steps, wd))
+            rep("lammps granular 1 rank", lambda: run_lammps_like(lmp, deck, peer_data, a.steps, wd))
     rep("cleave bonded 1t", lambda: run_cleave(exe, data, "bonded", bsteps, 1, wd))
     rep("cleave bonded 2t", lambda: run_cleave(exe, data, "bonded", bsteps, 2, wd))
     if "liggghts" in peers:
@@ -133,7 +164,7 @@ def main():
         deck = os.path.join(PEERS_DIR, "in.liggghts_granular")
         if lig and os.path.exists(deck):
             try:
-                rep("liggghts granular 1 rank", lambda: run_lammps_like(lig, deck, data, a.steps, wd))
+                rep("liggghts granular 1 rank", lambda: run_lammps_like(lig, deck, peer_data, a.steps, wd))
             except RuntimeError as e:
                 notes.append("liggghts: run failed: " + str(e).splitlines()[-1][:150])
         elif lig:

@@ -13,7 +13,7 @@ model:
   vars: {rmin: 0.6mm, porosity: 0.2}
   loading: {platen_speed: 0.1}                  # quasi-static (all tests at the same rate)
 free:
-  pb_emod: {min: 2GPa, max: 100GPa, log: true}
+  pb_emod: {min: 1GPa, max: 100GPa, log: true, tie: [contact_emod]}   # PFC practice: contact modulus = bond modulus
   pb_tensile: {min: 5MPa, max: 150MPa, log: true, tie: [pb_shear, pb_tensile_sd, pb_shear_sd]}
 error:
   floors: {peak_strength: {rel: 0.05}, tensile_strength: {rel: 0.05}}   # small specimens: 5 %

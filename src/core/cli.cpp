@@ -145,6 +145,9 @@ int cli_main(const std::vector<std::string>& args) {
     return input.quit_status().value_or(0);
   } catch (const InputError& e) {
     std::string msg = e.format();
+    if (e.is_internal())
+      msg += "\n(cleave has no better message for this failure; unless the model is too large for the memory, "
+             "it is a bug in cleave: please report it with the deck and the files it reads)";
     std::fprintf(stderr, "%s\n", msg.c_str());
     if (sim.log()) { std::fprintf(sim.log(), "%s\n", msg.c_str()); std::fflush(sim.log()); }
   } catch (const RuntimeError& e) {

@@ -31,11 +31,19 @@ class InputError : public std::runtime_error {
     if (col_ < 0) { col_ = col; len_ = len; }
   }
   std::string format() const;
+  // Not a deck mistake but a failure cleave has no message for (a library exception, out of memory)
+  // caught at the command that raised it: a bug to report (the fuzz harnesses look for these).
+  bool is_internal() const { return internal_; }
+  InputError& mark_internal() {
+    internal_ = true;
+    return *this;
+  }
 
  private:
   SourceLoc loc_;
   int col_ = -1;
   int len_ = 0;
+  bool internal_ = false;
 };
 
 // A failure while running (NaN, particle lost, unwritable file): names the step and the particle.

@@ -105,11 +105,11 @@ void Simulation::execute(const Command& cmd) {
     // A run that failed is reported at the deck line that started it.
     throw InputError(cmd.loc, e.what());
   } catch (const std::bad_alloc&) {
-    throw InputError(cmd.loc, cmd.name + ": out of memory (the command needs more memory than this machine has)");
+    throw InputError(cmd.loc, cmd.name + ": out of memory (the command needs more memory than this machine has)")
+        .mark_internal();
   } catch (const std::exception& e) {
     // A library exception that no style turned into a message: still say which deck line failed.
-    // "internal error" marks it as a cleave bug (the fuzz harnesses look for it).
-    throw InputError(cmd.loc, fmt::format("{}: internal error: {}", cmd.name, e.what()));
+    throw InputError(cmd.loc, fmt::format("{}: internal error: {}", cmd.name, e.what())).mark_internal();
   }
 }
 

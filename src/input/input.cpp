@@ -271,10 +271,10 @@ void Input::run_text(std::string_view text, int base_col, const SourceLoc& loc) 
   } catch (const RuntimeError&) {
     throw;
   } catch (const std::bad_alloc&) {
-    throw InputError(cmd.loc, cmd.name + ": out of memory");
+    throw InputError(cmd.loc, cmd.name + ": out of memory").mark_internal();
   } catch (const std::exception& e) {
     // Not a deck error the reader or the host described: keep the location, mark it as a bug.
-    throw InputError(cmd.loc, fmt::format("{}: internal error: {}", cmd.name, e.what()));
+    throw InputError(cmd.loc, fmt::format("{}: internal error: {}", cmd.name, e.what())).mark_internal();
   }
 }
 

@@ -182,7 +182,8 @@ def templates_run_with_and_without_hooks():
                        ("brazilian.in", ["-var", "bond_extra", "distribution weibull weibull_shape 4"])):
         log = os.path.join(d, "log." + tpl)
         r = subprocess.run(base[:1] + ["-in", os.path.join(TOOLS, "cleave_study", "templates", tpl)] + base[1:]
-                           + extra + ["-log", log], capture_output=True, text=True, cwd=d)
+                           + extra + ["-log", log], capture_output=True, text=True, cwd=d,
+                           env=dict(os.environ, OMP_NUM_THREADS="1"))
         assert r.returncode == 0, f"{tpl} {extra}: {r.stderr[-500:]}"
         from cleave_post import thermo
         t = thermo(log, ["v_strain", "v_stress", "v_lateral", "nbroken", "ntensile", "nshear"])
@@ -235,6 +236,28 @@ def compare_end_to_end():
         assert os.path.getsize(os.path.join(d, "report", f)) > 0, f
 
 
+@test
+def separating_test_specs():
+    """The extra tests an effect file proposes are built from the study's tests (no runs)."""
+    d = os.path.join(TMP, "sep")
+    m = _manifest(d, [{"id": "i", "kind": "ucs", "specimen": {"width_mm": 16, "height_mm": 32},
+                       "loading": {"strain_rate_per_s": 6.25}, "results": {"peak_strength_MPa": 20.0}},
+                      {"id": "f", "kind": "ucs", "specimen": {"width_mm": 16, "height_mm": 32},
+                       "flaw": {"angle_deg": 0, "length_mm": 5, "width_mm": 1.2}, "results": {"peak_strength_MPa": 15}}])
+    st = study.Study(_study(d, m, {"model": {"params": "red_sandstone.yaml", "loading": {
+        "reference_strain_rate": 6.25, "platen_speed": 0.1}}}))
+    from cleave_study.workflow import make_test
+    t = make_test(st, {"name": "short", "kind": "ucs", "base": "intact", "change": {"height": "width"}})
+    assert t.kind == "ucs" and t.height == t.width == 0.016 and t.flaw is None
+    t = make_test(st, {"name": "bz", "kind": "brazilian", "base": "any"})
+    assert t.kind == "brazilian" and t.diameter == 0.016
+    t = make_test(st, {"name": "45", "kind": "ucs", "base": "flawed", "change": {"flaw_angle": 45}})
+    assert t.flaw["angle"] == 45
+    assert make_test(st, {"name": "0", "kind": "ucs", "base": "flawed", "change": {"flaw_angle": 0}}) is None
+    t = make_test(st, {"name": "fast", "kind": "ucs", "base": "intact", "change": {"strain_rate_factor": 10}})
+    assert abs(t.strain_rate - 62.5) < 1e-9
+
+
 # ----------------------------------------------------------------------------------------------------------
 # tests on data with a hidden effect
 
@@ -274,6 +297,16 @@ def _hidden_effect_test(name):
     else:
         print(f"  note: {name}.{pname} = {got:.4g} (true {true_v:g}) reported not identifiable")
     assert os.path.exists(cal["parameter_file"])
+    if name == "strength_heterogeneity":
+        # the calibrated parameter set runs as it is (the effect's hook is one of its leaves)
+        with open(cal["parameter_file"]) as fh:
+            pf = yaml.safe_load(fh)
+        assert "weibull_shape" in pf["params"]["bond_extra"], pf["params"].get("bond_extra")
+        r = subprocess.run([CLEAVE, "-in", os.path.join(TOOLS, "cleave_study", "templates", "brazilian.in"),
+                            "-var", "params_file", cal["parameter_file"], "-var", "rmin", "0.0007", "-var",
+                            "porosity", "0.21", "-log", "none", "-screen", "none"], capture_output=True, text=True,
+                           env=dict(os.environ, OMP_NUM_THREADS="1"))
+        assert r.returncode == 0, r.stderr[-600:]
 
 
 for _name in ("strength_heterogeneity", "platen_friction", "crack_closure", "rate_dependence", "flaw_filling",

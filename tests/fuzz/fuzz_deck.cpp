@@ -99,9 +99,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     in.run_string(text, "fuzz.in");
   } catch (const cleave::InputError& e) {
     std::string msg = e.format();  // formatting (the caret line) must work for every error
-    if (msg.find("internal error") != std::string::npos) fuzz::finding("an internal error reached the deck", msg);
-    // bad_alloc turned into a message: some size was not checked before it was allocated.
-    if (msg.find("out of memory") != std::string::npos) fuzz::finding("an allocation failed", msg);
+    // A library exception or a bad_alloc caught at the command: a missing check or message.
+    if (e.is_internal()) fuzz::finding("an internal error (or out of memory) reached the deck", msg);
   } catch (const cleave::RuntimeError& e) {
     (void)e.what();  // allowed, although Simulation::execute turns these into InputErrors
   } catch (const std::exception& e) {
