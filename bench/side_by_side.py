@@ -170,8 +170,8 @@ def main():
         elif lig:
             notes.append("liggghts: installed, but no deck bench/peers/in.liggghts_granular yet")
     for p in ("yade", "esys"):
-        if p in peers:
-            notes.append(f"{p}: not run: no bonded/granular driver script for this packing yet "
+        if p in peers and ensure(p, not a.no_install, notes):
+            notes.append(f"{p}: installed, but not run: no driver script for this packing yet "
                          "(bench/peers has none); reported as not measured")
 
     med = {k: statistics.median(r["ps"] for r in v) for k, v in results.items()}

@@ -1,0 +1,39 @@
+# UNVERIFIED DRAFT (2026-12-13 12:01): one attempt hit a 150 s timeout with no output on the loaded
+# machine (cause not found: data-file loading, collider start-up or the run itself). Not used by side_by_side.py.
+# Yade 2023.02 bonded run for bench/side_by_side.py: yade -n -x -j1 yade_bonded.py DATA STEPS
+# CohFrictMat, cohesion set on every pair within 0.02 mm gap at step 0 (unbreakable), kn ~ 1e8:
+# Ip2_CohFrictMat gives kn = 2 E R1 R2/(R1+R2) -> E = 1e8 / 2.5e-4 m (mean radius) = 4e11 Pa.
+import sys, time
+data, steps = sys.argv[1], int(sys.argv[2])
+mat = O.materials.append(CohFrictMat(young=4e11, poisson=0.5, frictionAngle=atan(0.4), density=2400,
+                                     normalCohesion=1e30, shearCohesion=1e30, momentRotationLaw=True))
+lines = open(data).read().split("Atoms")[1].split("\n")
+for l in lines:
+    f = l.split()
+    if len(f) >= 7 and f[0].isdigit():
+        d, rho, x, y = float(f[2]), float(f[3]), float(f[4]), float(f[5])
+        b = sphere((x, y, 0), d / 2, material=mat)
+        b.state.mass = rho * 4.0 / 3.0 * pi * (d / 2) ** 3
+        b.state.blockedDOFs = 'zXY'
+        O.bodies.append(b)
+top = O.bodies.append(wall((0, 0.05, 0), axis=1, sense=-1, material=mat))
+bot = O.bodies.append(wall((0, -0.05, 0), axis=1, sense=1, material=mat))
+O.bodies[top].state.vel = (0, -0.1, 0)
+O.bodies[bot].state.vel = (0, 0.1, 0)
+gapf = 1.0 + 0.02e-3 / 0.25e-3
+ip2 = Ip2_CohFrictMat_CohFrictMat_CohFrictPhys(setCohesionNow=True, setCohesionOnNewContacts=False)
+O.engines = [ForceResetter(),
+             InsertionSortCollider([Bo1_Sphere_Aabb(aabbEnlargeFactor=gapf), Bo1_Wall_Aabb()]),
+             InteractionLoop([Ig2_Sphere_Sphere_ScGeom6D(interactionDetectionFactor=gapf), Ig2_Wall_Sphere_ScGeom()],
+                             [ip2, Ip2_FrictMat_FrictMat_FrictPhys()],
+                             [Law2_ScGeom6D_CohFrictPhys_CohesionMoment(), Law2_ScGeom_FrictPhys_CundallStrack()]),
+             NewtonIntegrator(damping=0.7)]
+O.dt = 5e-9
+O.step()
+nb0 = sum(1 for i in O.interactions if i.isReal and isinstance(i.phys, CohFrictPhys) and i.phys.cohesionBroken == False)
+n0 = sum(1 for i in O.interactions if i.isReal)
+t0 = time.time(); O.run(steps - 1, True); t = time.time() - t0
+nb1 = sum(1 for i in O.interactions if i.isReal and isinstance(i.phys, CohFrictPhys) and i.phys.cohesionBroken == False)
+n1 = sum(1 for i in O.interactions if i.isReal)
+np_ = len(O.bodies) - 2
+print("YADE_RESULT particles %d steps %d time %.6f interactions %d %d bonds %d %d" % (np_, steps - 1, t, n0, n1, nb0, nb1))
