@@ -5,7 +5,7 @@ JOBS ?= $(shell nproc 2>/dev/null || echo 2)
 CMAKE_FLAGS ?=
 PY := /usr/bin/python3
 
-.PHONY: all setup build test test-release test-sanitize demo bench fuzz docs clean
+.PHONY: all setup build test test-release test-sanitize test-study demo bench fuzz docs clean
 
 all: build
 
@@ -24,7 +24,11 @@ test: setup
 	$(MAKE) test-sanitize
 
 test-release:
-	cd build && ctest --output-on-failure -j $(JOBS)
+	cd build && ctest --output-on-failure -j $(JOBS) -LE study
+
+# The comparison workflow's hidden-effect tests (issue 5); long, and not yet part of `make test`.
+test-study: build
+	cd build && ctest --output-on-failure -L study
 
 # The sanitizer build skips tests labelled `slow` (whole-specimen deck runs); every unit,
 # physics and bad-deck test runs under ASan + UBSan, and any report fails the suite.

@@ -23,7 +23,11 @@ foreach(t ${CLEAVE_DECK_TESTS})
   add_test(NAME deck_${n} COMMAND /usr/bin/python3 ${t} $<TARGET_FILE:cleave>)
   set_tests_properties(deck_${n} PROPERTIES TIMEOUT 1500 WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
   # Whole-specimen runs are too slow under the sanitizers; `make test-sanitize` skips label `slow`.
-  if(n MATCHES "test_(examples|study|bonded_specimen|tools|formats)")
+  if(n STREQUAL "test_study")
+    # The hidden-effect tests of the comparison workflow: `make test-study` (not yet in `make test`,
+    # see README "Status").
+    set_tests_properties(deck_${n} PROPERTIES LABELS "slow;study")
+  elseif(n MATCHES "test_(examples|bonded_specimen|tools|formats)")
     set_tests_properties(deck_${n} PROPERTIES LABELS slow)
   endif()
 endforeach()

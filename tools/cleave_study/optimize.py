@@ -6,9 +6,11 @@ bounds (linearly, or in log space for `log: true`). The residual vector is the o
 the sum of squares is error^2. A Jacobian column is a forward difference of step ``h`` in z (backward at
 the upper bound). A step solves (J'J + lambda diag(J'J)) dz = -J'r, is limited to ``max_step`` in every
 coordinate and kept inside [0, 1] (coordinates pushed against a bound are held there and the rest solved
-again). A step that lowers the error is taken and lambda falls; otherwise lambda grows. Either way the
-Jacobian gets the Broyden update from the new point, and it is recomputed by finite differences when two
-steps in a row fail.
+again). Each step tries ``trials`` damping levels (lambda, 8 lambda) in one batch; the best trial that
+lowers the error is taken and lambda falls, otherwise lambda grows; every trial point gives the Jacobian a
+Broyden update. A fit stops after three failed steps in a row, after two steps gaining less than ``tol``
+(1 %), or when the step is below 0.002 in every coordinate. :class:`LM` advances one fit step by step, so
+that :func:`run_lms` can send the trial points of several fits to the pool in one batch.
 """
 from __future__ import annotations
 

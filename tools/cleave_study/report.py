@@ -65,7 +65,6 @@ def write_params(path, study, st, note):
     """The calibrated parameter set as a potentials/ file: the free parameters (and ties) replaced, the
     effects written as the deck-hook leaves the study templates read (bond_extra, contact_extra, ...)."""
     from . import effects as fx
-    from .runner import Runner
     doc = copy.deepcopy(study.params_doc)
     params = doc["params"]
     # free parameters and their ties as SI numbers (the templates take plain numbers)

@@ -157,7 +157,11 @@ class Runner:
                 self.n_cached += 1
             return _unpack(r)
         os.makedirs(d, exist_ok=True)
-        template = self.study.templates[kind]
+        # the run reads the template text that its key was made of (a copy in the run folder), so that an
+        # edit of the template during a study cannot mix old keys with new decks
+        template = os.path.join(d, "deck.in")
+        with open(template, "wb") as fh:
+            fh.write(self._templates[kind])
         cmd = [self.binary, "-in", template]
         for k, x in vars_.items():
             cmd += ["-var", k, str(x)]

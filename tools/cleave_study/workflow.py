@@ -13,7 +13,7 @@ from . import extract
 from .objective import Evaluator, Objective
 from .optimize import LM, Space, jacobian, levenberg_marquardt, run_lms, uncertainty
 from .runner import Runner, state
-from .study import LabTest, Study
+from .study import Study
 
 
 class Session:
@@ -79,52 +79,6 @@ def calibrate_base(sess, start_rec):
 
 def _fitted_params(eff):
     return [(eff.name, p.name) for p in eff.fitted()]
-
-
-def _amplitude_map(eff):
-    """Screening: the effect's change of the residuals is taken proportional to a = (v - off)/(default - off)
-    of its first fitted parameter v (value space); returns (a_max, a -> value)."""
-    p = eff.fitted()[0]
-    off = p.off if p.off is not None else None
-    if off is None or off == p.default:
-        lo_a, hi_a = 0.0, 2.0
-        return lo_a, hi_a, (lambda a: min(max(p.default * a if a > 0 else p.lo, p.lo), p.hi))
-    span = p.default - off
-    ends = [(p.lo - off) / span, (p.hi - off) / span]
-    hi_a = max(ends)
-    return 0.0, hi_a, (lambda a: min(max(off + a * span, p.lo), p.hi))
-
-
-def _bounded_ls_with_amplitude(J, rw, zb, delta, a_hi, n_grid=41):
-    """min over dz (base, bounded to [0,1]) and a in [0, a_hi] of |rw + J dz + a delta|: scan a, solve dz."""
-    from .optimize import _solve
-    best = (float(np.linalg.norm(rw)), 0.0, np.zeros(len(zb)))
-    for a in np.linspace(0.0, a_hi, n_grid):
-        base = rw + a * delta
-        if J is not None and J.shape[1]:
-            dz = _solve(J, base, zb, 1e-3, 0.5)
-            val = float(np.linalg.norm(base + J @ dz))
-        else:
-            dz = np.zeros(0)
-            val = float(np.linalg.norm(base))
-        if val < best[0]:
-            best = (val, float(a), dz)
-    return best
-
-
-def _interp_delta(u, us, deltas):
-    """Residual change at u by piecewise-linear interpolation through (0, 0) and the probes (extrapolated
-    with the last segment beyond the last probe)."""
-    pts = sorted(zip([0.0] + list(us), [np.zeros_like(deltas[0])] + list(deltas)), key=lambda x: x[0])
-    xs = [p[0] for p in pts]
-    for k in range(1, len(pts)):
-        if u <= xs[k] or k == len(pts) - 1:
-            x0, d0 = pts[k - 1]
-            x1, d1 = pts[k]
-            if x1 == x0:
-                return d1
-            return d0 + (u - x0) / (x1 - x0) * (d1 - d0)
-    return pts[-1][1]
 
 
 def _fixes(obj, r_before, r_after, top=4):
@@ -258,16 +212,6 @@ def prepare_fits(sess, base, Jb, zb, groups, probe_u=0.6, trials=2):
     return res
 
 
-def _effect_column(p0, probe_rec, base_rec, obj, zp):
-    """Initial Jacobian column (per unit z) of an effect's first parameter: the secant from `off` (the base
-    model) to the probe."""
-    z_off = p0.z_off()
-    dz = zp - z_off
-    if abs(dz) < 1e-6:
-        dz = 1.0
-    return (obj.weighted(probe_rec["r"]) - obj.weighted(base_rec["r"])) / dz
-
-
 def diagnose(sess):
     """Base calibration, then for every catalogued effect that is off: a probe run and a local fit of the
     effect's parameters with the base ones (all effects' fits advanced together), ranked by the share of
@@ -279,7 +223,6 @@ def diagnose(sess):
     min_explained = float(cfg.get("min_explained", 0.5))
     significance = float(cfg.get("min_delta_chi2", 9.0))
     probe_u = float(cfg.get("probe", 0.6))
-    fd_all = bool(cfg.get("fd_effect", True))
     sess.runner.phase = "base model"
     start = sess.evaluate(sess.start_state(), "base model")
     sess.log(f"base model: error {start['error']:.3f}")
@@ -576,10 +519,6 @@ def profile_check(sess, lm, final, tol=0.2):
         d["identifiable"] = d["identifiable_profile"]
         d["method"] = f"profile at +-{100 * tol:.0f} % (base re-adapted linearly); 2 sigma = E^2 + {need:.3f}"
     return out
-
-
-def self_default(s):
-    return int(s.calibration_cfg.get("max_iter", 5)) + 1
 
 
 def fmt_state(st):
