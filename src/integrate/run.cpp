@@ -42,15 +42,9 @@ void Simulation::compute_forces() {
 void Simulation::setup_run() {
   if (!domain.exists) throw InputError("run: create_box (or read_data / read_restart) must come first");
   if (particles.size() == 0) throw InputError("run: there are no particles");
-  bool has_integrator = false;
-  for (auto& f : fixes) has_integrator |= f->integrates();
-  if (!has_integrator && !fixes.empty()) {}
   neighbor.hsize = contact ? contact->history_size() : 0;
-  if (!neighbor.first.empty() && neighbor.first.size() == particles.size() + 1) {
-    // keep the list (and its history) when nothing changed between runs
-  } else {
-    neighbor.invalidate();
-  }
+  // Keep the list (and its contact history) when the particles did not change between runs.
+  if (neighbor.first.size() != particles.size() + 1) neighbor.invalidate();
   if (neighbor.needs_build(*this)) neighbor.build(*this);
   if (dt_safety > 0) {
     double dc = critical_timestep();
