@@ -379,6 +379,11 @@ Input::Expanded Input::substitute(std::string_view text, int base_col, const Sou
       e.set_col_if_missing(col(i), static_cast<int>(std::min(n, end) - i));
       throw;
     }
+    // Substitution can grow a line without bound (a string variable doubled again and again).
+    if (out.text.size() + value.size() > deck::kMaxLineLength)
+      throw InputError(loc, fmt::format("line too long after substituting variables (more than {} characters)",
+                                        deck::kMaxLineLength),
+                       col(i), static_cast<int>(end - i));
     for (char ch : value) {
       out.text += ch;
       out.cols.push_back(col(i));

@@ -6,10 +6,11 @@
 // "out of memory" (a size that was allocated before anybody checked it).
 //
 // Bounds that keep one input fast (they are expected outcomes too, not findings): at most 1000 steps
-// per `run`, about 300 particles per create_particles (estimated from the box before the packing is
+// per `run`, about 600 particles per create_particles (estimated from the box before the packing is
 // built) and 2000 in all, 5000 deck commands (label/jump loops), 64 KiB of deck, and no file names
 // outside the scratch directory.
 #include <array>
+#include <cstdio>
 #include <cstdlib>
 #include <cmath>
 #include <numbers>
@@ -23,7 +24,7 @@ namespace {
 
 constexpr size_t kMaxInput = 1 << 16;
 constexpr long long kMaxRunSteps = 1000;
-constexpr double kMaxNewParticles = 300;
+constexpr double kMaxNewParticles = 600;
 constexpr size_t kMaxParticles = 2000;
 constexpr uint64_t kMaxCommands = 5000;
 
@@ -35,7 +36,7 @@ class FuzzSimulation : public cleave::Simulation {
       if (n && *n > kMaxRunSteps) throw cleave::InputError(c.loc, "fuzz harness: run of more than 1000 steps");
     }
     if (c.name == "create_particles") limit_packing(c);
-    // Known, reported and not yet fixed (tests/fuzz/findings/README.md): skipped so that the fuzzer
+    // Known, reported and not yet fixed (tests/fuzz/README.md): skipped so that the fuzzer
     // looks for new bugs. CLEAVE_FUZZ_ALL=1 runs these commands too (to check a fix).
     if (!std::getenv("CLEAVE_FUZZ_ALL")) {
       if (c.name == "read_params")
@@ -47,7 +48,7 @@ class FuzzSimulation : public cleave::Simulation {
 
  private:
   // An upper bound of what create_particles would make: the box's area (volume) over the smallest
-  // particle's (the lattice spacing's square or cube, times 4 sites per cell).
+  // particle's, or over the lattice's area (volume) per site.
   void limit_packing(const cleave::Command& c) {
     if (!domain.exists || c.args.size() < 2) return;
     double box = 1;
@@ -59,7 +60,9 @@ class FuzzSimulation : public cleave::Simulation {
       if (c.args.size() < 4) return;
       auto s = cleave::parse_quantity(c.args[3].text, cleave::Quantity::Length);
       if (!s || !(*s > 0)) return;  // the command itself rejects it
-      unit = std::pow(*s, domain.dimension) / 4;
+      const std::string& kind = c.args[2].text;
+      double sites = kind == "hex" ? 1.16 : kind == "fcc" ? 4.0 : 1.0;  // per cell of side s
+      unit = std::pow(*s, domain.dimension) / sites;
     } else if (style == "region") {
       for (size_t k = 2; k + 1 < c.args.size(); ++k) {
         if (c.args[k].text != "radius") continue;
@@ -99,6 +102,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     in.run_string(text, "fuzz.in");
   } catch (const cleave::InputError& e) {
     std::string msg = e.format();  // formatting (the caret line) must work for every error
+    if (std::getenv("CLEAVE_FUZZ_VERBOSE")) std::fprintf(stderr, "%s\n", msg.substr(0, msg.find('\n')).c_str());
     // A library exception or a bad_alloc caught at the command: a missing check or message.
     if (e.is_internal()) fuzz::finding("an internal error (or out of memory) reached the deck", msg);
   } catch (const cleave::RuntimeError& e) {
@@ -108,6 +112,9 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   } catch (...) {
     fuzz::finding("a non-std exception escaped Input::run_string", "");
   }
+  if (std::getenv("CLEAVE_FUZZ_VERBOSE"))
+    std::fprintf(stderr, "  (%zu particles, %zu bonds, step %lld)\n", sim.particles.size(), sim.bonds.size(),
+                 static_cast<long long>(sim.step));
   sim.input = nullptr;
   for (auto& d : sim.dumps) d->close();
   return 0;

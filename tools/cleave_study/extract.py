@@ -161,6 +161,8 @@ def uses_lateral(test):
     Poisson effect)."""
     if test.flaw is not None:
         return False
+    if getattr(test, "force_lateral", False):  # a proposed extra test (diagnose's separating tests)
+        return True
     if test.curve is not None:
         return test.curve.get("lateral") is not None
     return "poisson" in test.scalars  # a measured Poisson's ratio without a curve: the model's from its gauges

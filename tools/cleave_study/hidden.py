@@ -33,8 +33,8 @@ SCENARIOS = {
     "platen_friction": ({"platen_friction": {"mu": 0.5}}, {}, "mu"),
     "crack_closure": ({"crack_closure": {"fraction": 0.2, "aperture": 3e-7}}, {}, "fraction"),
     "rate_dependence": ({"rate_dependence": {"c": 0.2, "rate0": 1.0}}, {}, "c"),
-    "flaw_filling": ({"flaw_filling": {"fill_strength": 0.3, "fill_stiffness": 0.5}}, {}, "fill_strength"),
-    "rolling_resistance": ({"rolling_resistance": {"mu_r": 0.2}}, {}, "mu_r"),
+    "flaw_filling": ({"flaw_filling": {"fill_strength": 0.5, "fill_stiffness": 0.8}}, {}, "fill_strength"),
+    "rolling_resistance": ({"rolling_resistance": {"mu_r": 0.5}}, {}, "mu_r"),
     "none": ({}, {}, None),
     # not in the catalogue: bond shear strength growing with the normal stress (a Coulomb friction angle of
     # the cement, `friction_angle` of bond_style parallel)

@@ -7,7 +7,7 @@ the sum of squares is error^2. A Jacobian column is a forward difference of step
 the upper bound). A step solves (J'J + lambda diag(J'J)) dz = -J'r, is limited to ``max_step`` in every
 coordinate and kept inside [0, 1] (coordinates pushed against a bound are held there and the rest solved
 again). Each step tries ``trials`` damping levels (lambda, 8 lambda) in one batch; the best trial that
-lowers the error is taken and lambda falls, otherwise lambda grows; every trial point gives the Jacobian a
+lowers the error is taken and lambda falls (/3), otherwise lambda grows (x8); every trial point gives the Jacobian a
 Broyden update. A fit stops after three failed steps in a row, after two steps gaining less than ``tol``
 (1 %), or when the step is below 0.002 in every coordinate. :class:`LM` advances one fit step by step, so
 that :func:`run_lms` can send the trial points of several fits to the pool in one batch.
@@ -158,15 +158,19 @@ class LM:
         """Trial states of the next step ([] when done)."""
         if self.done:
             return []
-        self._pending = []
-        lams = [self.lam * (8.0 ** k) for k in range(self.trials)]
-        for lam in lams:
-            dz = _solve(self.J, self.rw, self.z, lam, self.max_step)
-            if np.max(np.abs(dz)) < 2e-3:
-                continue
-            if any(np.allclose(dz, p[0], atol=1e-4) for p in self._pending):
-                continue
-            self._pending.append((dz, lam))
+        for _ in range(4):
+            self._pending = []
+            lams = [self.lam * (8.0 ** k) for k in range(self.trials)]
+            for lam in lams:
+                dz = _solve(self.J, self.rw, self.z, lam, self.max_step)
+                if np.max(np.abs(dz)) < 2e-3:
+                    continue
+                if any(np.allclose(dz, p[0], atol=1e-4) for p in self._pending):
+                    continue
+                self._pending.append((dz, lam))
+            if self._pending or self.lam <= 1e-2:
+                break
+            self.lam /= 16.0  # the steps are tiny because the damping grew after failures: relax it
         if not self._pending:
             self.log(f"  {self.label}: step below 0.002 in every coordinate, stop")
             self.done = True
@@ -199,7 +203,7 @@ class LM:
             if self.small >= 2:
                 self.done = True
         else:
-            self.lam = self.lam * 8.0 ** self.trials
+            self.lam = self.lam * 8.0
             self.fails += 1
             if self.fails >= 3:
                 self.done = True

@@ -385,6 +385,7 @@ def make_test(study, spec):
     t.kind = kind
     t.curve = None
     t.scalars = {}
+    t.force_lateral = True  # a proposed test records the full curve with lateral gauges
     ch = spec.get("change") or {}
     if kind == "brazilian":
         if any(x.kind == "brazilian" for x in study.tests):
