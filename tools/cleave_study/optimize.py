@@ -8,8 +8,12 @@ the upper bound). A step solves (J'J + lambda diag(J'J)) dz = -J'r, is limited t
 coordinate and kept inside [0, 1] (coordinates pushed against a bound are held there and the rest solved
 again). Each step tries ``trials`` damping levels (lambda, 8 lambda) in one batch; the best trial that
 lowers the error is taken and lambda falls (/3), otherwise lambda grows (x8); every trial point gives the Jacobian a
-Broyden update. A fit stops after three failed steps in a row, after two steps gaining less than ``tol``
-(1 %), or when the step is below 0.002 in every coordinate. :class:`LM` advances one fit step by step, so
+Broyden update (on the rows where both points gave a value: an observable that could not be extracted, r =
+PENALTY, carries no slope). After two failed steps in a row, or a step below 0.002 in every coordinate, on a
+Broyden-updated Jacobian, the Jacobian is recomputed by finite differences at the current point (one
+batch of runs) and the damping reset. A fit stops after three failed steps in a row on a fresh Jacobian,
+after two steps gaining less than ``tol`` (1 %), or when the step of a fresh Jacobian is below 0.002 in
+every coordinate. :class:`LM` advances one fit step by step, so
 that :func:`run_lms` can send the trial points of several fits to the pool in one batch.
 """
 from __future__ import annotations
@@ -19,6 +23,33 @@ import math
 import numpy as np
 
 from . import effects as fx
+from .objective import PENALTY
+
+
+def valid(*rs):
+    """Rows whose residual is a real number in every one of ``rs`` (not the PENALTY of an observable that
+    could not be extracted: a failed extraction is a jump, it carries no slope)."""
+    m = np.ones(len(rs[0]), bool)
+    for r in rs:
+        m &= np.asarray(r) != PENALTY
+    return m
+
+
+def broyden(J, drw, dz, mask=None):
+    """Rank-one (Broyden) update of J from a step dz that changed the weighted residuals by drw, on the rows
+    of ``mask`` only (the others keep their slopes)."""
+    J = J.copy()
+    m = slice(None) if mask is None else mask
+    J[m] = J[m] + np.outer(drw[m] - J[m] @ dz, dz) / float(dz @ dz)
+    return J
+
+
+def fd_column(rw1, rw0, step, mask=None):
+    """Finite-difference column (rw1 - rw0) / step, zero on the rows outside ``mask``."""
+    col = (rw1 - rw0) / step
+    if mask is not None:
+        col[~mask] = 0.0
+    return col
 
 
 class Coord:
@@ -107,8 +138,9 @@ class FitResult:
         self.results = None
 
 
-def jacobian(ev, space, z, rw, h=0.08, label="jacobian", cols=None):
-    """Forward-difference Jacobian of the weighted residuals (columns ``cols``, default all)."""
+def jacobian(ev, space, z, rw, h=0.08, label="jacobian", cols=None, r0=None):
+    """Forward-difference Jacobian of the weighted residuals (columns ``cols``, default all); ``r0``, the
+    unweighted residuals at z, marks the rows without slope (see :func:`valid`)."""
     cols = list(range(len(z))) if cols is None else list(cols)
     pts, steps = [], []
     for j in cols:
@@ -122,7 +154,7 @@ def jacobian(ev, space, z, rw, h=0.08, label="jacobian", cols=None):
     extra = []
     for k, j in enumerate(cols):
         rwj = ev.obj.weighted(out[k][0])
-        J[:, j] = (rwj - rw) / steps[k]
+        J[:, j] = fd_column(rwj, rw, steps[k], valid(out[k][0]) if r0 is None else valid(out[k][0], r0))
         extra.append((pts[k], out[k]))
     return J, extra
 
@@ -147,6 +179,9 @@ class LM:
         self.it = 0
         self.done = len(self.z) == 0
         self._pending = []
+        self._fd = None        # pending finite-difference steps (a Jacobian refresh), or None
+        self._fresh = False    # J is a fresh finite-difference Jacobian at the current z
+        self._want_fd = False
         self._save()
 
     def _save(self):
@@ -158,6 +193,8 @@ class LM:
         """Trial states of the next step ([] when done)."""
         if self.done:
             return []
+        if self._want_fd:
+            return self._propose_fd()
         for _ in range(4):
             self._pending = []
             lams = [self.lam * (8.0 ** k) for k in range(self.trials)]
@@ -172,22 +209,52 @@ class LM:
                 break
             self.lam /= 16.0  # the steps are tiny because the damping grew after failures: relax it
         if not self._pending:
+            if not self._fresh:
+                # a stall of the Broyden-updated Jacobian is not a minimum: look again with fresh slopes
+                self.log(f"  {self.label}: step below 0.002 in every coordinate, refreshing the Jacobian")
+                return self._propose_fd()
             self.log(f"  {self.label}: step below 0.002 in every coordinate, stop")
             self.done = True
             return []
         return [self.space.to_state(self.z + dz) for dz, _ in self._pending]
 
+    def _propose_fd(self):
+        """States of a forward-difference Jacobian at the current z (backward at the upper bound)."""
+        self._want_fd = False
+        self._fd = [self.h if self.z[j] + self.h <= 1.0 else -self.h for j in range(len(self.z))]
+        out = []
+        for j, hj in enumerate(self._fd):
+            zz = self.z.copy()
+            zz[j] += hj
+            out.append(self.space.to_state(zz))
+        return out
+
+    def _update_fd(self, outs):
+        J = np.zeros_like(self.J)
+        for j, (hj, out) in enumerate(zip(self._fd, outs)):
+            J[:, j] = fd_column(self.ev.obj.weighted(out[0]), self.rw, hj, valid(out[0], self.r))
+        self.J = J
+        self._fd = None
+        self._fresh = True
+        self.lam = 1e-2
+        self.fails = max(0, self.fails - 1)
+        self.fr.J = self.J
+
     def update(self, outs):
         """Take the evaluations of the proposed states."""
-        self.it += 1
         self.fr.evals += len(outs)
+        if self._fd is not None:
+            self._update_fd(outs)
+            return
+        self.it += 1
         best = None
         for (dz, lam), out in zip(self._pending, outs):
             rt = out[0]
             rwt = self.ev.obj.weighted(rt)
             errt = float(np.linalg.norm(rwt))
-            # Broyden update from the current point along each trial step
-            self.J = self.J + np.outer((rwt - self.rw) - self.J @ dz, dz) / float(dz @ dz)
+            # Broyden update from the current point along each trial step (rows where either point has an
+            # observable that could not be extracted are left alone)
+            self.J = broyden(self.J, rwt - self.rw, dz, valid(rt, self.r))
             if best is None or errt < best[0]:
                 best = (errt, dz, lam, out, rwt)
         errt, dz, lam, out, rwt = best
@@ -199,13 +266,18 @@ class LM:
             self.rw, self.err = rwt, errt
             self.lam = max(lam / 3, 1e-4)
             self.fails = 0
+            self._fresh = False
             self.small = self.small + 1 if rel < self.tol else 0
             if self.small >= 2:
                 self.done = True
         else:
             self.lam = self.lam * 8.0
             self.fails += 1
-            if self.fails >= 3:
+            if self.fails >= 2 and not self._fresh:
+                # two failed steps in a row on a Broyden-updated Jacobian: refresh it by finite differences
+                # at the current point before giving up (the next proposal is those runs)
+                self._want_fd = True
+            elif self.fails >= 3:
                 self.done = True
         self._save()
 
@@ -228,12 +300,14 @@ class LM:
 
 
 def run_lms(ev, lms, max_iter, label="fit", prune=None):
-    """Advance several LM fits together, one batch of trial points per iteration. ``prune(lms, iteration)``
+    """Advance several LM fits together, one batch of trial points per iteration, each fit for at most
+    ``max_iter`` steps (a batch that refreshes a fit's Jacobian is not a step). ``prune(lms, iteration)``
     may mark fits as done between iterations (to spend the runs on the promising ones)."""
-    for it in range(max_iter):
+    stop_at = {id(lm): lm.it + max_iter for lm in lms}
+    for it in range(3 * max_iter + 3):
         if prune is not None and it > 0:
             prune(lms, it)
-        props = [(lm, lm.propose()) for lm in lms if not lm.done]
+        props = [(lm, lm.propose()) for lm in lms if not lm.done and lm.it < stop_at[id(lm)]]
         props = [(lm, p) for lm, p in props if p]
         if not props:
             break
@@ -261,10 +335,12 @@ def levenberg_marquardt(ev, space, z0, r0=None, J0=None, max_iter=5, h=0.08, max
         fr.z, fr.r, fr.error, fr.sim, fr.results = z, r0[0], float(np.linalg.norm(rw)), r0[1], r0[2]
         fr.J = np.zeros((len(rw), 0))
         return fr
-    if J0 is None:
-        J0, _ = jacobian(ev, space, z, rw, h, f"{label}: sensitivities")
+    fresh = J0 is None
+    if fresh:
+        J0, _ = jacobian(ev, space, z, rw, h, f"{label}: sensitivities", r0=r0[0])
         evals += len(z)
     lm = LM(ev, space, z, r0, J0, h, max_step, tol, label, log, trials)
+    lm._fresh = fresh
     run_lms(ev, [lm], max_iter, label)
     fr = lm.result()
     fr.evals += evals

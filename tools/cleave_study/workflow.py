@@ -11,7 +11,7 @@ import numpy as np
 from . import effects as fx
 from . import extract
 from .objective import Evaluator, Objective
-from .optimize import LM, Space, jacobian, levenberg_marquardt, run_lms, uncertainty
+from .optimize import LM, Space, broyden, fd_column, jacobian, levenberg_marquardt, run_lms, uncertainty, valid
 from .runner import Runner, state
 from .study import Study
 
@@ -120,38 +120,58 @@ def base_jacobian(sess, base, bspace):
         return np.zeros((len(rw_b), 0)), np.zeros(0)
     zb = bspace.to_z(base["state"])
     sess.runner.phase = "base sensitivities"
-    Jb, _ = jacobian(sess.ev, bspace, zb, rw_b, sess.h, "base sensitivities")
+    Jb, _ = jacobian(sess.ev, bspace, zb, rw_b, sess.h, "base sensitivities", r0=base["r"])
     return Jb, zb
 
 
-def prepare_fits(sess, base, Jb, zb, groups, probe_u=0.6, trials=2):
-    """For each group of effects: switch them on at their probe values (the first fitted parameter `probe_u`
-    of the way from off to its far bound, or its first `probes:` value; the others at their defaults) on
-    the calibrated base, run it, take finite differences of every effect parameter there (all groups in two
-    batches), and set up an LM fit of the base and effect parameters. Returns, per group, a dict with
-    `probe` (record), `lm` (or None) and `failed` (text or None)."""
+def prepare_fits(sess, base, Jb, zb, groups, probe_u=(0.3, 0.6, 0.9), trials=2):
+    """For each group of effects: switch them on at probe values on the calibrated base (a one-effect group:
+    its first fitted parameter at each fraction `probe_u` of the way from off to its far bound, or at each of
+    its `probes:` values; a group of several effects: each at the middle fraction; the other parameters at
+    their defaults), run them, adapt the base to each probe (below), keep the best probe of each group as the
+    start of its fit, take finite differences of every effect parameter there (all groups in one batch per
+    stage), and set up an LM fit of the base and effect parameters. Several probes per effect because the
+    error is not convex in an effect's parameter: a strong effect (a wide Weibull tail, many microcracks)
+    and a mild one lie in different valleys of the base parameters, and a local fit from a single probe
+    stays in the valley it starts in. Returns, per group, a dict with `probe` (record of the start),
+    `probes` (every probe's record), `lm` (or None) and `failed` (text or None)."""
     s = sess.study
-    states = []
-    for g in groups:
-        st = copy.deepcopy(base["state"])
-        for name in g:
-            eff = s.catalogue[name]
-            p0 = eff.fitted()[0]
-            vals = eff.defaults()
-            vals[p0.name] = p0.probes[0] if p0.probes else p0.u_to_value(probe_u)
-            st["effects"][name] = vals
-        states.append(st)
+    us = [probe_u] if isinstance(probe_u, (int, float)) else list(probe_u)
+    states, owner = [], []
+    for gi, g in enumerate(groups):
+        for k in range(len(us) if len(g) == 1 else 1):
+            st = copy.deepcopy(base["state"])
+            for name in g:
+                eff = s.catalogue[name]
+                p0 = eff.fitted()[0]
+                vals = eff.defaults()
+                if len(g) == 1:
+                    vals[p0.name] = p0.probes[k] if p0.probes and k < len(p0.probes) else p0.u_to_value(us[k])
+                else:
+                    vals[p0.name] = p0.probes[0] if p0.probes else p0.u_to_value(us[len(us) // 2])
+                st["effects"][name] = vals
+            states.append(st)
+            owner.append(gi)
+        g0 = s.catalogue[g[0]].fitted()[0]
+        if len(g) == 1 and g0.probes and len(g0.probes) > len(us):
+            for v in g0.probes[len(us):]:
+                st = copy.deepcopy(base["state"])
+                vals = s.catalogue[g[0]].defaults()
+                vals[g0.name] = v
+                st["effects"][g[0]] = vals
+                states.append(st)
+                owner.append(gi)
     sess.runner.phase = "probes"
     outs = sess.ev.evaluate(states, "probes") if states else []
     recs = [sess.record(st, out) for st, out in zip(states, outs)]
     nb = len(zb)
     # level adaptation: an effect that moves the overall strength or stiffness a lot (microcracks, a weak
-    # tail of strengths) needs the base to follow before its shape can be judged: `level_steps` (1)
+    # tail of strengths) needs the base to follow before its shape can be judged: `level_steps` (3)
     # Gauss-Newton steps of the base parameters on the "level" observables only (peak and tensile
     # strengths, E_t50) with the base Jacobian's rows (Broyden-updated), all probes in one batch per step;
     # a step is kept when it lowers the probe's error.
     level = np.array([o in LEVEL_OBS for _t, o, _v, _u, _w in sess.obj.entries])
-    adapt = int(s.diagnose_cfg.get("level_steps", 1))
+    adapt = int(s.diagnose_cfg.get("level_steps", 3))
     Js = [Jb.copy() for _ in recs]
     if nb and level.any() and adapt > 0:
         from .optimize import _solve
@@ -177,13 +197,20 @@ def prepare_fits(sess, base, Jb, zb, groups, probe_u=0.6, trials=2):
             for (k, dz, rw), st, out in zip(todo, new_states, outs2):
                 nrec = sess.record(st, out)
                 rwn = sess.obj.weighted(nrec["r"])
-                Js[k] = Js[k] + np.outer((rwn - rw) - Js[k] @ dz, dz) / float(dz @ dz)
+                Js[k] = broyden(Js[k], rwn - rw, dz, valid(nrec["r"], rec["r"]))
                 if nrec["error"] < rec_error(recs[k]):
                     recs[k] = nrec
+    # the best probe of each group (runs that failed count last)
+    def _rank(k):
+        bad = any(not x.get("ok") for r in recs[k]["results"] for x in r)
+        return (bad, recs[k]["error"])
     res = []
-    for k, (g, st, rec) in enumerate(zip(groups, states, recs)):
+    for gi, g in enumerate(groups):
+        ks = [k for k in range(len(recs)) if owner[k] == gi]
+        k = min(ks, key=_rank)
+        rec = recs[k]
         st = rec["state"]
-        item = {"group": g, "probe": rec, "lm": None, "failed": None}
+        item = {"group": g, "probe": rec, "probes": [recs[j] for j in ks], "lm": None, "failed": None}
         bad = [x.get("error") for r in rec["results"] for x in r if not x.get("ok")]
         if bad:
             item["failed"] = (bad[0] or "run failed")[:400]
@@ -208,8 +235,18 @@ def prepare_fits(sess, base, Jb, zb, groups, probe_u=0.6, trials=2):
             pts.append((lm.space.to_state(zz), hj))
         outs = sess.ev.evaluate([p[0] for p in pts], "effect sensitivities")
         for (lm, j), (st, hj), out in zip(fd, pts, outs):
-            lm.J[:, j] = (sess.obj.weighted(out[0]) - lm.rw) / hj
+            lm.J[:, j] = fd_column(sess.obj.weighted(out[0]), lm.rw, hj, valid(out[0], lm.r))
     return res
+
+
+def probe_fractions(cfg):
+    """The probe fractions of diagnose/calibrate: `diagnose: probes: [..]` (default 0.3, 0.6, 0.9 of the way
+    from an effect's off value to its far bound), or a single `probe:`."""
+    if "probes" in cfg:
+        return [float(u) for u in cfg["probes"]]
+    if "probe" in cfg:
+        return [float(cfg["probe"])]
+    return [0.3, 0.6, 0.9]
 
 
 def diagnose(sess):
@@ -222,7 +259,7 @@ def diagnose(sess):
     keep_after = int(cfg.get("keep_after", 2))   # from this iteration on, stalled fits are stopped
     min_explained = float(cfg.get("min_explained", 0.5))
     significance = float(cfg.get("min_delta_chi2", 9.0))
-    probe_u = float(cfg.get("probe", 0.6))
+    probe_u = probe_fractions(cfg)
     sess.runner.phase = "base model"
     start = sess.evaluate(sess.start_state(), "base model")
     sess.log(f"base model: error {start['error']:.3f}")
@@ -253,8 +290,11 @@ def diagnose(sess):
             e.update(error_text=item["failed"], method="failed")
             sess.log(f"  {eff.name}: runs failed ({e['error_text'][:200]})")
             continue
-        sess.log(f"  probe {eff.name} ({p0.name} = {rec['state']['effects'][eff.name][p0.name]:.4g}): "
-                 f"error {rec['error']:.3f}")
+        sess.log(f"  probes {eff.name}: " + ", ".join(f"{p0.name} = {pr['state']['effects'][eff.name][p0.name]:.4g}: "
+                                                     f"error {pr['error']:.3f}" for pr in item["probes"])
+                 + f"; fit from {p0.name} = {rec['state']['effects'][eff.name][p0.name]:.4g}")
+        e["probes"] = [{"value": float(f"{pr['state']['effects'][eff.name][p0.name]:.5g}"),
+                        "error": round(float(pr["error"]), 4)} for pr in item["probes"]]
         e["method"] = "local fit"
         e["space"] = item["lm"].space
         lms.append((e, item["lm"]))
@@ -294,6 +334,8 @@ def diagnose(sess):
         item = {"effect": eff.name, "explained": round(float(e["explained"]), 4), "parameters": _round(params),
                 "error": round(float(e.get("fit", e["probe"])["error"]), 4), "method": e["method"]}
         item["probe_error"] = round(float(e["probe"]["error"]), 4)
+        if e.get("probes"):
+            item["probes"] = e["probes"]
         if e["method"] == "local fit":
             item["fixes"] = _fixes(sess.obj, base["r"], e["fit"]["r"])
             item["base_parameters"] = _round(e["fit"]["state"]["base"])
@@ -441,7 +483,7 @@ def calibrate(sess, with_effects):
     history.append({"stage": "base calibrated", "error": base["error"], "state": base["state"]})
     sess.log(f"base calibrated: error {base['error']:.3f}  {fmt_state(base['state'])}")
     Jb, zb = base_jacobian(sess, base, bspace)
-    probe_u = float(s.diagnose_cfg.get("probe", 0.6))
+    probe_u = probe_fractions(s.diagnose_cfg)
     item = prepare_fits(sess, base, Jb, zb, [list(with_effects)], probe_u)[0]
     if item["failed"]:
         raise RuntimeError(f"runs with {', '.join(with_effects)} on fail: {item['failed']}")
