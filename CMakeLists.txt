@@ -34,6 +34,10 @@ if(CMAKE_BUILD_TYPE STREQUAL "Release")
   # No -ffast-math: results must be reproducible bit for bit and NaN checks must work.
   add_compile_options(-O3)
 endif()
+# sqrt() need not set errno (nothing reads it): the square root is then one instruction the
+# vectoriser can use, with the same IEEE result. No contraction into FMA, so builds with and
+# without -march give the same bits.
+add_compile_options(-fno-math-errno -ffp-contract=off)
 
 # The core and every style in one OBJECT library, so each style's static registrar is linked.
 file(GLOB_RECURSE CLEAVE_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/*.cpp ${PROJECT_SOURCE_DIR}/styles/*.cpp)

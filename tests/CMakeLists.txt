@@ -27,7 +27,7 @@ foreach(t ${CLEAVE_DECK_TESTS})
     # The hidden-effect tests of the comparison workflow: `make test-study` (not yet in `make test`,
     # see README "Status").
     set_tests_properties(deck_${n} PROPERTIES LABELS "slow;study")
-  elseif(n MATCHES "test_(examples|bonded_specimen|tools|formats)")
+  elseif(n MATCHES "test_(examples|bonded_specimen|tools|formats|threads)")
     set_tests_properties(deck_${n} PROPERTIES LABELS slow)
   endif()
 endforeach()

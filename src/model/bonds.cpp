@@ -5,8 +5,9 @@
 namespace cleave {
 
 void BondStore::prepare_buffers(int dim) {
-  fbuf.assign(size() * fstride(dim), 0.0);
-  fail.assign(size(), 0);
+  // Sized, not cleared: the style writes every bond's slots (zeros for broken bonds) each step.
+  if (fbuf.size() != size() * fstride(dim)) fbuf.assign(size() * fstride(dim), 0.0);
+  if (fail.size() != size()) fail.assign(size(), 0);
 }
 
 void BondStore::gather_forces(Particles& p, int dim) {
@@ -35,8 +36,9 @@ void BondStore::gather_forces(Particles& p, int dim) {
       for (int q = pf[i]; q < pf[i + 1]; ++q) {
         const int e = pl[q];
         const double* f = fb + static_cast<size_t>(e >> 1) * 4;
-        if (e & 1) { fx += f[0]; fy += f[1]; tz += f[3]; }
-        else { fx -= f[0]; fy -= f[1]; tz += f[2]; }
+        const int side = e & 1;                 // 1: i is b (receives +F), 0: i is a (-F)
+        const double sgn = side ? 1.0 : -1.0;
+        fx += sgn * f[0]; fy += sgn * f[1]; tz += f[2 + side];
       }
       p.fx[i] += fx; p.fy[i] += fy; p.tz[i] += tz;
     }

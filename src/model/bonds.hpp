@@ -2,6 +2,7 @@
 // the bond style interface. Broken bonds are cracks.
 #pragma once
 #include <cstdint>
+#include <new>
 #include <string>
 #include <vector>
 
@@ -11,12 +12,27 @@ namespace cleave {
 
 class Particles;
 
+// Cache-line aligned storage for the bond state, so that a style can lay out a bond's slots by cache
+// line (the slots written every step in one line: half the memory traffic of the bond loop).
+template <class T>
+struct LineAligned {
+  using value_type = T;
+  static constexpr std::align_val_t kAlign{64};
+  LineAligned() = default;
+  template <class U>
+  LineAligned(const LineAligned<U>&) {}
+  T* allocate(size_t n) { return static_cast<T*>(::operator new(n * sizeof(T), kAlign)); }
+  void deallocate(T* p, size_t) { ::operator delete(p, kAlign); }
+  template <class U>
+  bool operator==(const LineAligned<U>&) const { return true; }
+};
+
 struct BondStore {
   std::vector<int64_t> tag_a, tag_b;
   std::vector<int> ia, ib;       // current indices (refresh_indices after particles move in memory)
   std::vector<char> broken;      // 0 intact, 1 tensile, 2 shear (mode of failure)
   int nstate = 0;                // doubles of state per bond (forces, moments, strengths, ...)
-  std::vector<double> state;
+  std::vector<double, LineAligned<double>> state;  // nstate per bond (a multiple of 8 keeps bonds on lines)
   int64_t created = 0;           // bonds ever created (the C of damage D = Cd / C)
   int64_t nbroken = 0, ntensile = 0, nshear = 0;
 

@@ -51,6 +51,64 @@ void NeighborList::restore(const Simulation& sim, Saved s) {
   old_jtags_ = std::move(s.partner_tags);
   xh_ = std::move(s.xh); yh_ = std::move(s.yh); zh_ = std::move(s.zh);
   valid_ = s.valid;
+  ++version_;
+}
+
+void NeighborList::gather_forces(Particles& p, int dim) {
+  const size_t n = p.size();
+  if (first.size() != n + 1) return;
+  const size_t np = nbr.size();
+  if (tversion_ != version_ || tfirst_.size() != n + 1) {
+    tfirst_.assign(n + 1, 0);
+    for (size_t q = 0; q < np; ++q) ++tfirst_[nbr[q] + 1];
+    for (size_t j = 0; j < n; ++j) tfirst_[j + 1] += tfirst_[j];
+    tpair_.assign(np, 0);
+    std::vector<int> fill(tfirst_.begin(), tfirst_.end() - 1);
+    for (size_t q = 0; q < np; ++q) tpair_[fill[nbr[q]]++] = static_cast<int>(q);
+    tversion_ = version_;
+  }
+  if (fbuf.size() < np * fstride(dim)) return;  // no contact loop has run on this list
+  const double* fb = fbuf.data();
+  const char* tc = touch.data();
+  const int *fi = first.data(), *tf = tfirst_.data(), *tp = tpair_.data();
+  double *FX = p.fx.data(), *FY = p.fy.data(), *FZ = p.fz.data();
+  double *TX = p.tx.data(), *TY = p.ty.data(), *TZ = p.tz.data();
+  if (dim == 2) {
+#pragma omp parallel for schedule(static)
+    for (long i = 0; i < static_cast<long>(n); ++i) {
+      double fx = 0, fy = 0, tz = 0;
+      for (int q = fi[i]; q < fi[i + 1]; ++q) {
+        if (!tc[q]) continue;
+        const double* f = fb + static_cast<size_t>(q) * 4;
+        fx -= f[0]; fy -= f[1]; tz += f[2];
+      }
+      for (int k = tf[i]; k < tf[i + 1]; ++k) {
+        const int q = tp[k];
+        if (!tc[q]) continue;
+        const double* f = fb + static_cast<size_t>(q) * 4;
+        fx += f[0]; fy += f[1]; tz += f[3];
+      }
+      FX[i] += fx; FY[i] += fy; TZ[i] += tz;
+    }
+  } else {
+#pragma omp parallel for schedule(static)
+    for (long i = 0; i < static_cast<long>(n); ++i) {
+      double f3[3] = {0, 0, 0}, t3[3] = {0, 0, 0};
+      for (int q = fi[i]; q < fi[i + 1]; ++q) {
+        if (!tc[q]) continue;
+        const double* f = fb + static_cast<size_t>(q) * 9;
+        for (int c = 0; c < 3; ++c) { f3[c] -= f[c]; t3[c] += f[3 + c]; }
+      }
+      for (int k = tf[i]; k < tf[i + 1]; ++k) {
+        const int q = tp[k];
+        if (!tc[q]) continue;
+        const double* f = fb + static_cast<size_t>(q) * 9;
+        for (int c = 0; c < 3; ++c) { f3[c] += f[c]; t3[c] += f[6 + c]; }
+      }
+      FX[i] += f3[0]; FY[i] += f3[1]; FZ[i] += f3[2];
+      TX[i] += t3[0]; TY[i] += t3[1]; TZ[i] += t3[2];
+    }
+  }
 }
 
 bool NeighborList::needs_build(const Simulation& sim) const {
@@ -58,11 +116,15 @@ bool NeighborList::needs_build(const Simulation& sim) const {
   if (!valid_ || xh_.size() != p.size()) return true;
   double lim = 0.25 * skin * skin;  // (skin/2)^2
   double vmax2 = 0;
-  bool build = false;
-  for (size_t i = 0; i < p.size(); ++i) {
-    double dx = p.x[i] - xh_[i], dy = p.y[i] - yh_[i], dz = p.z[i] - zh_[i];
-    if (dx * dx + dy * dy + dz * dz > lim) build = true;
-    vmax2 = std::max(vmax2, p.vx[i] * p.vx[i] + p.vy[i] * p.vy[i] + p.vz[i] * p.vz[i]);
+  int build = 0;
+  const double *X = p.x.data(), *Y = p.y.data(), *Z = p.z.data(), *XH = xh_.data(), *YH = yh_.data(), *ZH = zh_.data();
+  const double *VX = p.vx.data(), *VY = p.vy.data(), *VZ = p.vz.data();
+  // max and or are exact, so these reductions give the same answer for any thread count
+#pragma omp parallel for schedule(static) reduction(max : vmax2) reduction(| : build)
+  for (long i = 0; i < static_cast<long>(p.size()); ++i) {
+    const double dx = X[i] - XH[i], dy = Y[i] - YH[i], dz = Z[i] - ZH[i];
+    build |= dx * dx + dy * dy + dz * dz > lim;
+    vmax2 = std::max(vmax2, VX[i] * VX[i] + VY[i] * VY[i] + VZ[i] * VZ[i]);
   }
   double step_move = std::sqrt(vmax2) * sim.dt;
   if (step_move > skin) {
@@ -78,7 +140,7 @@ bool NeighborList::needs_build(const Simulation& sim) const {
         "gives it an unphysical velocity",
         sim.step, p.tag[worst], step_move, skin, sim.dt, 0.8 * sim.critical_timestep()));
   }
-  return build;
+  return build != 0;
 }
 
 void NeighborList::spatial_sort(Simulation& sim, double cell) {
@@ -108,7 +170,7 @@ void NeighborList::build(Simulation& sim) {
   size_t n = p.size();
   double rmin = 1e300, rmax = 0;
   for (double r : p.radius) { rmin = std::min(rmin, r); rmax = std::max(rmax, r); }
-  if (n == 0) { first.assign(1, 0); nbr.clear(); hist.clear(); touch.clear(); valid_ = true; xh_.clear(); yh_.clear(); zh_.clear(); return; }
+  if (n == 0) { first.assign(1, 0); nbr.clear(); hist.clear(); touch.clear(); valid_ = true; xh_.clear(); yh_.clear(); zh_.clear(); ++version_; return; }
   if (skin < 0) skin = 0.2 * rmin;
   double gap = sim.contact ? sim.contact->interaction_gap() : 0.0;
   double cell = 2 * rmax + skin + gap;
@@ -226,6 +288,7 @@ void NeighborList::build(Simulation& sim) {
   xh_ = p.x; yh_ = p.y; zh_ = p.z;
   valid_ = true;
   ++nbuilds;
+  ++version_;
 }
 
 }  // namespace cleave

@@ -10,6 +10,7 @@
 namespace cleave {
 
 class Simulation;
+class Particles;
 
 class NeighborList {
  public:
@@ -23,6 +24,16 @@ class NeighborList {
   std::vector<char> touch;   // pair had a contact at the last force computation
 
   int64_t nbuilds = 0;
+
+  // Deterministic parallel contact forces: the pair loop runs over rows on all threads and writes
+  // each touching pair's force and torques into `fbuf` (stride BondStore::fstride: 2D [F on j (2);
+  // Tz on i; Tz on j], 3D [F on j (3); T on i (3); T on j (3)]); gather_forces() then sums, per
+  // particle, its own row and then the pairs where it is the partner (a transposed index), in pair
+  // order. The result is the same bits for any number of threads.
+  static constexpr int fstride(int dim) { return dim == 2 ? 4 : 9; }
+  std::vector<double> fbuf;
+  std::vector<double> scratch;  // block sums of the pair loop (core/parallel.hpp)
+  void gather_forces(Particles& p, int dim);
   size_t npairs() const { return nbr.size(); }
   bool needs_build(const Simulation& sim) const;
   void build(Simulation& sim);
@@ -51,6 +62,8 @@ class NeighborList {
  private:
   void spatial_sort(Simulation& sim, double cell);
   bool valid_ = false;
+  uint64_t version_ = 0, tversion_ = ~0ull;  // list changes / transposed index built for
+  std::vector<int> tfirst_, tpair_;          // pairs q with nbr[q] == j: tpair_[tfirst_[j] .. tfirst_[j+1])
   std::vector<double> xh_, yh_, zh_;  // positions at the last build
   std::vector<int> cell_head_, cell_next_;
   std::vector<int64_t> old_tags_, old_jtags_;  // tags of the rows and partners at the last build

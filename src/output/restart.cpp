@@ -230,7 +230,7 @@ void write_restart_file(const Simulation& sim, const std::string& path) {
     o.vec(b.tag_a);
     o.vec(b.tag_b);
     o.vec(b.broken);
-    o.vec(b.state);
+    o.vec(std::vector<double>(b.state.begin(), b.state.end()));
     f.section("BOND", o);
   }
   {
@@ -438,7 +438,10 @@ void read_restart_file(Simulation& sim, const std::string& path) {
     size_t nb = bonds.tag_a.size();
     bonds.tag_b = in.vec<int64_t>(nb);
     bonds.broken = in.vec<char>(nb);
-    bonds.state = in.vec<double>(nb * static_cast<size_t>(std::max(bonds.nstate, 0)));
+    {
+      auto st = in.vec<double>(nb * static_cast<size_t>(std::max(bonds.nstate, 0)));
+      bonds.state.assign(st.begin(), st.end());
+    }
     in.end();
     if (bonds.nstate < 0) in.bad("negative state size");
     bonds.ia.assign(nb, -1);

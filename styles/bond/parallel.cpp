@@ -32,6 +32,7 @@
 #include <fmt/format.h>
 
 #include "bond/bond_util.hpp"
+#include "core/parallel.hpp"
 
 namespace cleave {
 namespace {
@@ -46,8 +47,14 @@ class BondParallel : public BondStyle {
       "[microcracks FRACTION APERTURE] [rate C RATE0]";
 
   // State slots of a bond (BondStore::state), in this order; see state_names().
+  // Laid out by cache line (BondStore::state is line aligned, 24 slots = 3 lines per bond): the loads
+  // a 2D step writes in line 0, the constants it reads in line 1, what only 3D (or the rate effect)
+  // uses in line 2, so a 2D step reads two lines per bond and writes one.
   enum Slot : int {
-    RAD, KN, KS, AREA, INER, POLAR, SIGC, TAUC, TANPHI, FN, FSX, FSY, FSZ, MBX, MBY, MBZ, MT, NX, NY, NZ, APERT, UN, LEN, NSLOT
+    FN, FSX, FSY, MBZ, NX, NY, UN, APERT,          // line 0
+    KN, KS, AREA, INER, RAD, SIGC, TAUC, TANPHI,   // line 1
+    FSZ, MBX, MBY, MT, NZ, POLAR, LEN, PAD,        // line 2
+    NSLOT
   };
 
   explicit BondParallel(StyleArgs& sa) : BondStyle(sa) {
@@ -116,9 +123,9 @@ class BondParallel : public BondStyle {
 
   int state_size() const override { return NSLOT; }
   std::vector<std::string> state_names() const override {
-    return {"radius", "kn", "ks", "A", "I", "J", "sigma_c", "tau_c", "tan_phi", "fn",
-            "fs_x", "fs_y", "fs_z", "mb_x", "mb_y", "mb_z", "mt", "n_x", "n_y", "n_z",
-            "aperture", "un", "length"};
+    return {"fn", "fs_x", "fs_y", "mb_z", "n_x", "n_y", "un", "aperture",
+            "kn", "ks", "A", "I", "radius", "sigma_c", "tau_c", "tan_phi",
+            "fs_z", "mb_x", "mb_y", "mt", "n_z", "J", "length", "unused"};
   }
 
   void init_bond(Simulation& sim, size_t k, int i, int j) override {
@@ -144,7 +151,7 @@ class BondParallel : public BondStyle {
     s[TAUC] = has_cohesion_ ? cohesion_ : shr_.draw(rng_);
     s[TANPHI] = tan_phi_;
     Pair ps = pair_state(sim, i, j, sim.domain.dimension);
-    store3(s + NX, ps.n);
+    set_normal(s, ps.n);
     s[LEN] = p.radius[i] + p.radius[j];
     // Drawn after the strengths so that switching microcracks on leaves every strength unchanged.
     if (crack_fraction_ > 0 && rng_.uniform() < crack_fraction_) s[APERT] = std::max(aperture_, 1e-300);
@@ -181,6 +188,10 @@ class BondParallel : public BondStyle {
   }
 
  private:
+  static void set_normal(double* s, V3 n) { s[NX] = n.x; s[NY] = n.y; s[NZ] = n.z; }
+  static void clear_loads(double* s) {
+    for (int q : {FN, FSX, FSY, FSZ, MBX, MBY, MBZ, MT}) s[q] = 0;
+  }
   static double strain_energy(const double* s) {
     double ka = s[KN] * s[AREA], ksa = s[KS] * s[AREA], kb = s[KN] * s[INER], kt = s[KS] * s[POLAR];
     double fs2 = s[FSX] * s[FSX] + s[FSY] * s[FSY] + s[FSZ] * s[FSZ];
@@ -215,13 +226,13 @@ class BondParallel : public BondStyle {
       if (dt != 0) s[UN] += dt * dot(ps.vrel, ps.nm);
       double Fc = s[KN] * s[AREA] * std::min(0.0, s[UN] + s[APERT]);
       s[FN] = Fc;
-      store3(s + NX, n);
+      set_normal(s, n);
       e = 0.5 * Fc * Fc / (s[KN] * s[AREA]);
       put<D>(f, ps, (-Fc) * n, V3{});
       return;
     }
     double Fn = s[FN], Mt = s[MT];
-    V3 Fs = load3(s + FSX), Mb = load3(s + MBX);
+    V3 Fs{s[FSX], s[FSY], s[FSZ]}, Mb{s[MBX], s[MBY], s[MBZ]};
     if (dt != 0) {
       const V3 nm = ps.nm;
       V3 du = dt * ps.vrel;
@@ -230,7 +241,7 @@ class BondParallel : public BondStyle {
       if constexpr (D == 2) {
         // In the plane the frame rotation is exact on the shear magnitude along the tangent
         // t = z x n: carry fs = Fs . t0 over to the new tangent, then add the increment.
-        V3 n0 = load3(s + NX);
+        V3 n0{s[NX], s[NY], s[NZ]};
         if (n0.x == 0 && n0.y == 0) n0 = n;
         const double fs0 = n0.x * Fs.y - n0.y * Fs.x;  // Fs . (z x n0)
         V3 t{-n.y, n.x, 0};
@@ -242,7 +253,7 @@ class BondParallel : public BondStyle {
         Fn += (s[KN] * s[AREA]) * dun;
         Mb = V3{0, 0, Mb.z - (s[KN] * s[INER]) * dth.z};
       } else {
-        V3 n0 = load3(s + NX);
+        V3 n0{s[NX], s[NY], s[NZ]};
         if (dot(n0, n0) == 0) n0 = n;
         // Carry the loads with the bond frame (tilt n0 -> n, spin about the axis), then add the
         // increments of this step, split along the mid-step normal.
@@ -258,7 +269,10 @@ class BondParallel : public BondStyle {
       }
     }
     if constexpr (D == 2) { Fs.z = 0; Mb.x = Mb.y = 0; Mt = 0; }
-    s[FN] = Fn; store3(s + FSX, Fs); store3(s + MBX, Mb); s[MT] = Mt; store3(s + NX, n);
+    s[FN] = Fn; s[MT] = Mt;
+    s[FSX] = Fs.x; s[FSY] = Fs.y; s[FSZ] = Fs.z;
+    s[MBX] = Mb.x; s[MBY] = Mb.y; s[MBZ] = Mb.z;
+    set_normal(s, n);
 
     // Strength: tension first (sigma at the periphery), then shear (Coulomb when tan_phi > 0).
     const double R = s[RAD], A = s[AREA];
@@ -277,39 +291,289 @@ class BondParallel : public BondStyle {
     if (mode) {
       e = strain_energy(s);
       fail = static_cast<char>(mode);
-      s[FN] = 0; s[MT] = 0;
-      for (int q = FSX; q <= MBZ; ++q) s[q] = 0;
+      clear_loads(s);
       return;
     }
     e = strain_energy(s);
     put<D>(f, ps, (-Fn) * n + Fs, Mb + Mt * n);
   }
 
-  // Bonds are independent within a step: the loop runs on all threads, writing per-bond results;
-  // failures, energies and particle forces are then reduced in bond order (deterministic).
+  // The 2D bond, written out for the plane (the hot loop of a PFC2D-style model): the same law as
+  // bond_one<2> with the geometry of pair_state() reduced to scalars. With ra = la n and
+  // rb = (la - d) n the arms are along n, so the torque of F = -Fn n + fs t about either centre is its
+  // arm length times fs (n x t = z).
+  struct Plane {
+    const double *x, *y, *vx, *vy, *wz, *r;
+    const int *ia, *ib;
+    bool perx, pery;
+    const Domain* dom;
+  };
+  // Returns the failure mode (0: intact; CrackMode otherwise).
+  int bond_2d(const Plane& P, size_t k, double dt, double* s, double* f, double& e, bool tally) const {
+    const int a = P.ia[k], b = P.ib[k];
+    double dx = P.x[b] - P.x[a], dy = P.y[b] - P.y[a];
+    if (P.perx) dx = P.dom->min_image(0, dx);
+    if (P.pery) dy = P.dom->min_image(1, dy);
+    const double Ra = P.r[a], Rb = P.r[b];
+    const double dist = std::sqrt(dx * dx + dy * dy);
+    double nx = 1, ny = 0;
+    if (dist > 0) { const double inv = 1.0 / dist; nx = dx * inv; ny = dy * inv; }
+    const double la = 0.5 * (Ra - Rb + dist);  // ra = la n, rb = (la - dist) n
+    // Mid-step geometry and the relative velocity of the contact points (bond_util.hpp).
+    const double dvx = P.vx[b] - P.vx[a], dvy = P.vy[b] - P.vy[a];
+    const double hd = 0.5 * dt;
+    const double mx = dx - hd * dvx, my = dy - hd * dvy;
+    const double lm = std::sqrt(mx * mx + my * my);
+    double nmx = nx, nmy = ny;
+    if (lm > 0) { const double inv = 1.0 / lm; nmx = mx * inv; nmy = my * inv; }
+    const double lam = 0.5 * (Ra - Rb + lm);
+    const double W = P.wz[b] * (lam - lm) - P.wz[a] * lam;  // w_b x rb_m - w_a x ra_m = W (z x n_m)
+    const double vrx = dvx - W * nmy, vry = dvy + W * nmx;
+    const double vrn = vrx * nmx + vry * nmy;
+    const double ka = s[KN] * s[AREA];
+
+    if (s[APERT] > 0) {  // an open microcrack: compression only, once closed
+      if (dt != 0) s[UN] += dt * vrn;
+      const double Fc = ka * std::min(0.0, s[UN] + s[APERT]);
+      s[FN] = Fc;
+      s[NX] = nx; s[NY] = ny;
+      e = 0.5 * Fc * Fc / ka;
+      f[0] = -Fc * nx; f[1] = -Fc * ny; f[2] = 0; f[3] = 0;
+      return 0;
+    }
+    double Fn = s[FN], Mz = s[MBZ];
+    double Fsx = s[FSX], Fsy = s[FSY];
+    const double tx = -ny, ty = nx;
+    if (dt != 0) {
+      double n0x = s[NX], n0y = s[NY];
+      if (n0x == 0 && n0y == 0) { n0x = nx; n0y = ny; }
+      // Carry fs = Fs . (z x n0) over to the new tangent (a > 120 degree flip is no rotation).
+      const double fs0 = (n0x * nx + n0y * ny > -0.5) ? n0x * Fsy - n0y * Fsx : Fsx * tx + Fsy * ty;
+      const double dun = dt * vrn;
+      const double inc_t = dt * (vrx * tx + vry * ty) - dun * (nmx * tx + nmy * ty);
+      const double fs = fs0 - s[KS] * s[AREA] * inc_t;
+      Fsx = fs * tx; Fsy = fs * ty;
+      Fn += ka * dun;
+      Mz -= s[KN] * s[INER] * dt * (P.wz[b] - P.wz[a]);
+    }
+    s[FN] = Fn; s[FSX] = Fsx; s[FSY] = Fsy; s[MBZ] = Mz;  // (the 3D slots stay 0 in 2D)
+    s[NX] = nx; s[NY] = ny;
+
+    const double invA = 1.0 / s[AREA];
+    const double sig_n = Fn * invA;
+    const double sigma = sig_n + beta_ * std::abs(Mz) * s[RAD] / s[INER];
+    const double tau = std::sqrt(Fsx * Fsx + Fsy * Fsy) * invA;
+    double gain = 1.0;
+    if (rate_c_ > 0 && dt != 0) {
+      const double rate = std::abs(vrn) / s[LEN];
+      if (rate > rate_ref_) gain = 1.0 + rate_c_ * std::log(rate / rate_ref_);
+    }
+    int mode = 0;
+    if (sigma >= gain * s[SIGC]) mode = static_cast<int>(CrackMode::Tensile);
+    else if (tau >= gain * s[TAUC] - sig_n * s[TANPHI]) mode = static_cast<int>(CrackMode::Shear);
+    if (mode) [[unlikely]] {
+      e = strain_energy(s);
+      clear_loads(s);
+      f[0] = f[1] = f[2] = f[3] = 0;
+      return mode;
+    }
+    if (tally) e = strain_energy(s);
+    const double Fx = -Fn * nx + Fsx, Fy = -Fn * ny + Fsy;
+    const double fs_t = Fsx * tx + Fsy * ty;  // torque of F about a centre: arm along n times fs
+    f[0] = Fx; f[1] = Fy;
+    f[2] = -la * fs_t - Mz;         // on a: ra x (-F) - M
+    f[3] = (la - dist) * fs_t + Mz;  // on b: rb x F + M
+    return 0;
+  }
+
+  // The same 2D law over a block of bonds as one loop the compiler vectorises (several bonds per
+  // instruction: the kernel is bound by the latency of its square roots and divisions, not by memory).
+  // Everything is computed for every bond and selected, nothing branches: open microcracks, broken
+  // bonds and failures are masks. A failed bond gets its mode in fail[k] and keeps its loads in the
+  // state; kernel() then takes its strain energy and clears it (rare, scalar). Not for periodic
+  // x or y (minimum image) or the rate effect (a logarithm): those take bond_2d().
+  struct Block2D {
+    const double* __restrict x;
+    const double* __restrict y;
+    const double* __restrict vx;
+    const double* __restrict vy;
+    const double* __restrict wz;
+    const double* __restrict r;
+    const int* __restrict ia;
+    const int* __restrict ib;
+    const char* __restrict broken;
+    double* __restrict state;
+    double* __restrict f;
+    char* __restrict fail;
+  };
+  template <bool Tally>
+  static double block_2d(const Block2D& B, size_t lo, size_t hi, double dt, double beta, int& nfail) {
+    double stored = 0, nf = 0;
+    const double hd = 0.5 * dt;
+    const bool upd = dt != 0;
+#pragma omp simd reduction(+ : stored, nf)
+    for (size_t k = lo; k < hi; ++k) {
+      double* s = B.state + k * NSLOT;
+      double* f = B.f + k * 4;
+      const int a = B.ia[k], b = B.ib[k];
+      const double dx = B.x[b] - B.x[a], dy = B.y[b] - B.y[a];
+      const double Ra = B.r[a], Rb = B.r[b];
+      const double dist = std::sqrt(dx * dx + dy * dy);
+      const double inv = 1.0 / dist;  // (divisions are unconditional: a branch would stop the vectoriser)
+      const double nx = dist > 0 ? dx * inv : 1.0, ny = dist > 0 ? dy * inv : 0.0;
+      const double la = 0.5 * (Ra - Rb + dist);
+      const double dvx = B.vx[b] - B.vx[a], dvy = B.vy[b] - B.vy[a];
+      const double mx = dx - hd * dvx, my = dy - hd * dvy;
+      const double lm = std::sqrt(mx * mx + my * my);
+      const double invm = 1.0 / lm;
+      const double nmx = lm > 0 ? mx * invm : nx, nmy = lm > 0 ? my * invm : ny;
+      const double lam = 0.5 * (Ra - Rb + lm);
+      const double W = B.wz[b] * (lam - lm) - B.wz[a] * lam;
+      const double vrx = dvx - W * nmy, vry = dvy + W * nmx;
+      const double vrn = vrx * nmx + vry * nmy;
+      const double kn = s[KN], A = s[AREA], ka = kn * A;
+      const bool open = s[APERT] > 0;
+      const bool gone = B.broken[k] != 0;
+
+      // an open microcrack: compression only, once closed
+      const double un = s[UN] + ((open & !gone & upd) ? dt * vrn : 0.0);
+      const double Fc = ka * std::min(0.0, un + s[APERT]);
+
+      // the parallel bond
+      const double tx = -ny, ty = nx;
+      double n0x = s[NX], n0y = s[NY];
+      const bool fresh = (n0x == 0) & (n0y == 0);
+      n0x = fresh ? nx : n0x;
+      n0y = fresh ? ny : n0y;
+      const double Fsx0 = s[FSX], Fsy0 = s[FSY];
+      const double fs0 = (n0x * nx + n0y * ny > -0.5) ? n0x * Fsy0 - n0y * Fsx0 : Fsx0 * tx + Fsy0 * ty;
+      const double dun = dt * vrn;
+      const double inc_t = dt * (vrx * tx + vry * ty) - dun * (nmx * tx + nmy * ty);
+      const double fs = fs0 - s[KS] * A * inc_t;
+      const double Fsx = upd ? fs * tx : Fsx0, Fsy = upd ? fs * ty : Fsy0;
+      const double Fn = s[FN] + ka * dun;
+      const double Mz = s[MBZ] - kn * s[INER] * dt * (B.wz[b] - B.wz[a]);
+
+      const double invA = 1.0 / A;
+      const double sig_n = Fn * invA;
+      const double sigma = sig_n + beta * std::abs(Mz) * s[RAD] / s[INER];
+      const double tau = std::sqrt(Fsx * Fsx + Fsy * Fsy) * invA;
+      // tension first, then shear (CrackMode: 1 tensile, 2 shear)
+      const bool ten = sigma >= s[SIGC], shr = tau >= s[TAUC] - sig_n * s[TANPHI];
+      const bool skip = open | gone;
+      const int mode = skip ? 0 : (ten ? 1 : (shr ? 2 : 0));
+      // State: a broken bond's loads stay cleared, an open microcrack carries only its closure force.
+      // Every slot is stored unconditionally, never "the old value unless": the compiler would turn
+      // that into a conditional store, which stops the vectoriser. (A broken bond's normal follows
+      // its pair; nothing reads it.)
+      s[UN] = un;
+      s[FN] = gone ? 0.0 : (open ? Fc : Fn);
+      s[FSX] = skip ? 0.0 : Fsx;
+      s[FSY] = skip ? 0.0 : Fsy;
+      s[MBZ] = skip ? 0.0 : Mz;
+      s[NX] = nx;
+      s[NY] = ny;
+      const bool zero = gone | (mode != 0);
+      const double fs_t = Fsx * tx + Fsy * ty;
+      const double Fx = open ? -Fc * nx : -Fn * nx + Fsx, Fy = open ? -Fc * ny : -Fn * ny + Fsy;
+      f[0] = zero ? 0.0 : Fx;
+      f[1] = zero ? 0.0 : Fy;
+      f[2] = (zero | open) ? 0.0 : -la * fs_t - Mz;
+      f[3] = (zero | open) ? 0.0 : (la - dist) * fs_t + Mz;
+      B.fail[k] = static_cast<char>(mode);
+      nf += mode != 0 ? 1.0 : 0.0;
+      if constexpr (Tally) {
+        const double ksa = s[KS] * A, kb = kn * s[INER];
+        const double e_pb = 0.5 * (Fn * Fn / ka + (Fsx * Fsx + Fsy * Fsy) / ksa + Mz * Mz / kb);
+        const double e_mc = 0.5 * Fc * Fc / ka;
+        stored += zero ? 0.0 : (open ? e_mc : e_pb);
+      }
+    }
+    nfail = static_cast<int>(nf);
+    return stored;
+  }
+
+  // Bonds are independent within a step: the loop runs on all threads in fixed blocks, writing
+  // per-bond results; the stored energy and the failure count are summed in block order, failures
+  // are then handled and particle forces gathered in bond order (deterministic for any thread count).
   template <int D>
   void kernel(Simulation& sim, bool update) {
     auto& B = sim.bonds;
     const double dt = update ? sim.dt : 0.0;
-    const long nb = static_cast<long>(B.size());
+    const size_t nb = B.size();
     B.prepare_buffers(D);
-    ebuf_.assign(nb, 0.0);
+    if (ebuf_.size() != nb) ebuf_.assign(nb, 0.0);
+    const bool tally = sim.energy.tally;
     constexpr int st = BondStore::fstride(D);
-#pragma omp parallel for schedule(static)
-    for (long k = 0; k < nb; ++k) {
-      if (B.broken[k]) continue;
-      bond_one<D>(sim, static_cast<size_t>(k), dt, B.st(k), B.fbuf.data() + k * st, B.fail[k], ebuf_[k]);
+    double* fb = B.fbuf.data();
+    char* fail = B.fail.data();
+    const char* broken = B.broken.data();
+    double* eb = ebuf_.data();
+    double sums[2] = {0, 0};  // stored energy (when tallying), failures
+    const bool simd2d = D == 2 && !sim.domain.periodic[0] && !sim.domain.periodic[1] && rate_c_ == 0;
+    if (simd2d) {
+      const auto& p = sim.particles;
+      const Block2D blk{p.x.data(), p.y.data(), p.vx.data(), p.vy.data(), p.wz.data(), p.radius.data(),
+                        B.ia.data(), B.ib.data(), broken, B.state.data(), fb, fail};
+      const double beta = beta_;
+      par::block_reduce<2>(nb, scratch_, [&](size_t lo, size_t hi, double* sm) {
+        int nf = 0;
+        sm[0] += tally ? block_2d<true>(blk, lo, hi, dt, beta, nf) : block_2d<false>(blk, lo, hi, dt, beta, nf);
+        sm[1] += nf;
+      }, sums);
+      if (sums[1] > 0)  // the failed bonds' released energy, then their loads are cleared
+        for (size_t k = 0; k < nb; ++k)
+          if (fail[k]) {
+            double* st = B.st(k);
+            eb[k] = strain_energy(st);
+            clear_loads(st);
+          }
+    } else if constexpr (D == 2) {
+      const auto& p = sim.particles;
+      const Plane P{p.x.data(), p.y.data(), p.vx.data(), p.vy.data(), p.wz.data(), p.radius.data(),
+                    B.ia.data(), B.ib.data(), sim.domain.periodic[0], sim.domain.periodic[1], &sim.domain};
+      par::block_reduce<2>(nb, scratch_, [&](size_t lo, size_t hi, double* sm) {
+        for (size_t k = lo; k < hi; ++k) {
+          double* f = fb + k * st;
+          fail[k] = 0;
+          if (broken[k]) { f[0] = f[1] = f[2] = f[3] = 0; continue; }
+          double e = 0;
+          const int mode = bond_2d(P, k, dt, B.st(k), f, e, tally);
+          if (mode) {
+            fail[k] = static_cast<char>(mode);
+            eb[k] = e;
+            sm[1] += 1;
+          } else if (tally) {
+            sm[0] += e;
+          }
+        }
+      }, sums);
+    } else {
+      par::block_reduce<2>(nb, scratch_, [&](size_t lo, size_t hi, double* sm) {
+        for (size_t k = lo; k < hi; ++k) {
+          double* f = fb + k * st;
+          fail[k] = 0;
+          if (broken[k]) { for (int c = 0; c < st; ++c) f[c] = 0; continue; }
+          double e = 0;
+          bond_one<D>(sim, k, dt, B.st(k), f, fail[k], e);
+          if (fail[k]) {
+            for (int c = 0; c < st; ++c) f[c] = 0;
+            eb[k] = e;
+            sm[1] += 1;
+          } else if (tally) {
+            sm[0] += e;
+          }
+        }
+      }, sums);
     }
-    double stored = 0;
-    for (long k = 0; k < nb; ++k) {
-      if (B.broken[k]) continue;
-      if (B.fail[k]) sim.break_bond(static_cast<size_t>(k), static_cast<CrackMode>(B.fail[k]), ebuf_[k], B.st(k)[RAD]);
-      else stored += ebuf_[k];
-    }
-    if (sim.energy.tally) sim.energy.bond_strain += stored;
+    if (sums[1] > 0)
+      for (size_t k = 0; k < nb; ++k)
+        if (fail[k]) sim.break_bond(k, static_cast<CrackMode>(fail[k]), eb[k], B.st(k)[RAD]);
+    if (tally) sim.energy.bond_strain += sums[0];
     B.gather_forces(sim.particles, D);
   }
 
+  std::vector<double> scratch_;
   std::vector<double> ebuf_;
   double emod_ = 0, kratio_ = 0;
   StrengthDist ten_, shr_;

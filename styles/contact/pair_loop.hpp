@@ -29,6 +29,9 @@
 
 #include <fmt/format.h>
 
+#include <atomic>
+
+#include "core/parallel.hpp"
 #include "core/simulation.hpp"
 
 namespace cleave::contact {
@@ -66,15 +69,22 @@ void pair_loop(Simulation& sim, const Kernel& law) {
   const double *VX = p.vx.data(), *VY = p.vy.data(), *VZ = p.vz.data();
   const double *WX = p.wx.data(), *WY = p.wy.data(), *WZ = p.wz.data();
   const double *R = p.radius.data(), *M = p.mass.data();
-  double *FX = p.fx.data(), *FY = p.fy.data(), *FZ = p.fz.data();
-  double *TX = p.tx.data(), *TY = p.ty.data(), *TZ = p.tz.data();
   const int* first = nl.first.data();
   const int* nbr = nl.nbr.data();
   double* hist = nl.hist.data();
   char* touch = nl.touch.data();
 
+  // Rows run on all threads in fixed blocks; each touching pair's force and torques go to the pair
+  // buffer, which NeighborList::gather_forces sums per particle in pair order, and the energies are
+  // summed in block order: the same bits for any thread count (core/parallel.hpp).
+  constexpr int S = D2 ? 4 : 9;
+  if (nl.fbuf.size() != nl.nbr.size() * S) nl.fbuf.assign(nl.nbr.size() * S, 0.0);
+  double* fbuf = nl.fbuf.data();
+  std::atomic<bool> coincident{false};
+  double esum[3] = {0, 0, 0};  // slip, damping, strain
+  par::block_reduce<3>(n, nl.scratch, [&](size_t lo, size_t hi, double* es) {
   double e_slip = 0, e_damp = 0, e_strain = 0;
-  for (size_t i = 0; i < n; ++i) {
+  for (size_t i = lo; i < hi; ++i) {
     const double xi = X[i], yi = Y[i], zi = D2 ? 0.0 : Z[i], ri = R[i];
     for (int q = first[i]; q < first[i + 1]; ++q) {
       const int j = nbr[q];
@@ -96,9 +106,11 @@ void pair_loop(Simulation& sim, const Kernel& law) {
         }
         continue;
       }
-      if (d2 == 0.0)
-        throw RuntimeError(fmt::format("step {}: particles {} and {} are at the same position; the contact "
-                                       "normal is undefined", sim.step, p.tag[i], p.tag[j]));
+      if (d2 == 0.0) [[unlikely]] {  // reported after the loop (no exception may leave a thread)
+        coincident = true;
+        touch[q] = 0;
+        continue;
+      }
       const double d = std::sqrt(d2), inv = 1.0 / d;
       const double nx = dx * inv, ny = dy * inv, nz = dz * inv;
       const double delta = rsum - d;
@@ -159,20 +171,20 @@ void pair_loop(Simulation& sim, const Kernel& law) {
       h[0] = sx; h[1] = sy;
       if (!D2) h[2] = sz;
 
-      // Forces and torques.
+      // Forces and torques (into the pair buffer: force on j, torques on i and on j).
       const double fnt = L.fn + fd;
       const double Fx = fnt * nx + sx, Fy = fnt * ny + sy;
       [[maybe_unused]] const double Fz = fnt * nz + sz;
-      FX[i] -= Fx; FY[i] -= Fy;
-      FX[j] += Fx; FY[j] += Fy;
+      double* fo = fbuf + static_cast<size_t>(q) * S;
       // n x Fs
       const double mz = nx * sy - ny * sx;
-      TZ[i] -= ri * mz; TZ[j] -= rj * mz;
-      if constexpr (!D2) {
-        FZ[i] -= Fz; FZ[j] += Fz;
+      if constexpr (D2) {
+        fo[0] = Fx; fo[1] = Fy; fo[2] = -ri * mz; fo[3] = -rj * mz;
+      } else {
         const double mx = ny * sz - nz * sy, my = nz * sx - nx * sz;
-        TX[i] -= ri * mx; TY[i] -= ri * my;
-        TX[j] -= rj * mx; TY[j] -= rj * my;
+        fo[0] = Fx; fo[1] = Fy; fo[2] = Fz;
+        fo[3] = -ri * mx; fo[4] = -ri * my; fo[5] = -ri * mz;
+        fo[6] = -rj * mx; fo[7] = -rj * my; fo[8] = -rj * mz;
       }
       if (tally) e_strain += L.strain + (ks > 0.0 ? 0.5 * (sx * sx + sy * sy + sz * sz) / ks : 0.0);
 
@@ -207,15 +219,33 @@ void pair_loop(Simulation& sim, const Kernel& law) {
           }
         }
         m[0] = mx; m[1] = my; m[2] = mz;
-        TZ[j] += mz; TZ[i] -= mz;
-        if constexpr (!D2) { TX[j] += mx; TY[j] += my; TX[i] -= mx; TY[i] -= my; }
+        if constexpr (D2) {
+          fo[2] -= mz; fo[3] += mz;
+        } else {
+          fo[3] -= mx; fo[4] -= my; fo[5] -= mz;
+          fo[6] += mx; fo[7] += my; fo[8] += mz;
+        }
         if (tally && kr > 0.0) e_strain += 0.5 * (mx * mx + my * my + mz * mz) / kr;
       }
     }
   }
-  sim.energy.slip += e_slip;
-  sim.energy.damping += e_damp;
-  if (tally) sim.energy.contact_strain += e_strain;
+  es[0] += e_slip; es[1] += e_damp; es[2] += e_strain;
+  }, esum);
+  if (coincident) {
+    for (size_t i = 0; i < n; ++i)
+      for (int q = first[i]; q < first[i + 1]; ++q) {
+        const int j = nbr[q];
+        const double dx = dom.min_image(0, X[j] - X[i]), dy = dom.min_image(1, Y[j] - Y[i]),
+                     dz = D2 ? 0.0 : dom.min_image(2, Z[j] - Z[i]);
+        if (dx * dx + dy * dy + dz * dz == 0.0)
+          throw RuntimeError(fmt::format("step {}: particles {} and {} are at the same position; the contact "
+                                         "normal is undefined", sim.step, p.tag[i], p.tag[j]));
+      }
+  }
+  sim.energy.slip += esum[0];
+  sim.energy.damping += esum[1];
+  if (tally) sim.energy.contact_strain += esum[2];
+  nl.gather_forces(p, D2 ? 2 : 3);
 }
 
 // Dispatches on the dimension.

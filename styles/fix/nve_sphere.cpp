@@ -17,12 +17,14 @@
 // (Fix::integrates(), e.g. fix move) are skipped, instead of being integrated twice.
 #include <cmath>
 
+#include "core/parallel.hpp"
 #include "core/simulation.hpp"
 
 namespace cleave {
 namespace {
 
-inline double sgn(double v) { return v > 0 ? 1.0 : (v < 0 ? -1.0 : 0.0); }
+// Branch-free sign (velocity signs are random, so a branch here mispredicts half the time).
+inline double sgn(double v) { return static_cast<double>((v > 0) - (v < 0)); }
 
 class FixNVESphere : public Fix {
  public:
@@ -39,6 +41,7 @@ class FixNVESphere : public Fix {
     }
     damped_ = alpha_ > 0 || gamma_ > 0;
     name_ = "nve:" + id;
+    inv_name_ = "nve:inv:" + id;
   }
 
   void init(Simulation& sim) override {
@@ -50,73 +53,148 @@ class FixNVESphere : public Fix {
 
   // The damping forces for the first half kick of the run, from the set-up forces.
   void setup(Simulation& sim) override {
+    fill_inverse(sim);
     if (damped_) damping_forces(sim);
   }
 
   void initial_integrate(Simulation& sim) override {
-    auto& p = sim.particles;
-    const double dt = sim.dt, dth = 0.5 * dt;
-    const bool d2 = sim.domain.dimension == 2;
-    const double* fd = damped_ ? sim.particles.add_peratom(name_, 6).data() : nullptr;
-    double edamp = 0;
-    for (size_t i = 0; i < p.size(); ++i) {
-      if (!selected(p, i)) continue;
-      const double im = dth / p.mass[i], ii = dth / p.inertia[i];
-      double fx = p.fx[i], fy = p.fy[i], fz = p.fz[i], tx = p.tx[i], ty = p.ty[i], tz = p.tz[i];
-      const double* g = fd ? fd + 6 * i : nullptr;
-      if (g) { fx += g[0]; fy += g[1]; fz += g[2]; tx += g[3]; ty += g[4]; tz += g[5]; }
-      p.vx[i] += im * fx;
-      p.vy[i] += im * fy;
-      p.wz[i] += ii * tz;
-      if (d2) {
-        p.vz[i] = 0; p.wx[i] = 0; p.wy[i] = 0;
-      } else {
-        p.vz[i] += im * fz;
-        p.wx[i] += ii * tx;
-        p.wy[i] += ii * ty;
-      }
-      if (g) edamp -= dth * (g[0] * p.vx[i] + g[1] * p.vy[i] + g[2] * p.vz[i] + g[3] * p.wx[i] + g[4] * p.wy[i] +
-                             g[5] * p.wz[i]);
-      p.x[i] += dt * p.vx[i];
-      p.y[i] += dt * p.vy[i];
-      if (!d2) p.z[i] += dt * p.vz[i];
-    }
-    sim.energy.damping += edamp;
+    if (sim.domain.dimension == 2) integrate_first<true>(sim);
+    else integrate_first<false>(sim);
   }
 
   void final_integrate(Simulation& sim) override {
-    auto& p = sim.particles;
-    const double dth = 0.5 * sim.dt;
-    const bool d2 = sim.domain.dimension == 2;
-    double* fd = damped_ ? p.add_peratom(name_, 6).data() : nullptr;
-    double edamp = 0;
-    for (size_t i = 0; i < p.size(); ++i) {
-      if (!selected(p, i)) {
-        if (fd) for (int k = 0; k < 6; ++k) fd[6 * i + k] = 0;
-        continue;
-      }
-      const double im = dth / p.mass[i], ii = dth / p.inertia[i];
-      double fx = p.fx[i], fy = p.fy[i], fz = p.fz[i], tx = p.tx[i], ty = p.ty[i], tz = p.tz[i];
-      if (fd) {  // new damping forces from these forces and the half-step velocities, then their work
-        double* g = fd + 6 * i;
-        damping_force(p, i, d2, g);
-        edamp -= dth * (g[0] * p.vx[i] + g[1] * p.vy[i] + g[2] * p.vz[i] + g[3] * p.wx[i] + g[4] * p.wy[i] +
-                        g[5] * p.wz[i]);
-        fx += g[0]; fy += g[1]; fz += g[2]; tx += g[3]; ty += g[4]; tz += g[5];
-      }
-      p.vx[i] += im * fx;
-      p.vy[i] += im * fy;
-      p.wz[i] += ii * tz;
-      if (!d2) {
-        p.vz[i] += im * fz;
-        p.wx[i] += ii * tx;
-        p.wy[i] += ii * ty;
-      }
-    }
-    sim.energy.damping += edamp;
+    if (sim.domain.dimension == 2) integrate_second<true>(sim);
+    else integrate_second<false>(sim);
   }
 
  private:
+  // dt/2 over mass and inertia per particle (0 for particles this fix does not move), refreshed at
+  // every run set-up: a division per particle and half step less in the loops below.
+  void fill_inverse(Simulation& sim) {
+    auto& p = sim.particles;
+    double* inv = p.add_peratom(inv_name_, 2).data();
+    const double dth = 0.5 * sim.dt;
+    for (size_t i = 0; i < p.size(); ++i) {
+      const bool on = selected(p, i);
+      inv[2 * i] = on ? dth / p.mass[i] : 0.0;
+      inv[2 * i + 1] = on ? dth / p.inertia[i] : 0.0;
+    }
+    inv_dt_ = sim.dt;
+  }
+  const double* inverse(Simulation& sim) {
+    auto* v = sim.particles.peratom(inv_name_);
+    if (!v || v->size() != 2 * sim.particles.size() || inv_dt_ != sim.dt) fill_inverse(sim);
+    return sim.particles.peratom(inv_name_)->data();
+  }
+
+  // Raw pointers to the particle arrays: the compiler may then keep values in registers across the
+  // stores of a loop (through std::vector members it must assume that a store may move the data).
+  struct Arrays {
+    double *x, *y, *z, *vx, *vy, *vz, *wx, *wy, *wz;
+    const double *fx, *fy, *fz, *tx, *ty, *tz, *mass, *inertia;
+    explicit Arrays(Particles& p)
+        : x(p.x.data()), y(p.y.data()), z(p.z.data()), vx(p.vx.data()), vy(p.vy.data()), vz(p.vz.data()),
+          wx(p.wx.data()), wy(p.wy.data()), wz(p.wz.data()), fx(p.fx.data()), fy(p.fy.data()), fz(p.fz.data()),
+          tx(p.tx.data()), ty(p.ty.data()), tz(p.tz.data()), mass(p.mass.data()), inertia(p.inertia.data()) {}
+  };
+
+  // Blocks of particles run on all threads; the damping work is summed in a fixed block order
+  // (core/parallel.hpp), so the result has the same bits for any thread count.
+  template <bool D2>
+  void integrate_first(Simulation& sim) {
+    auto& p = sim.particles;
+    const double dt = sim.dt;
+    const double* __restrict inv = inverse(sim);
+    const double* __restrict fd = damped_ ? p.add_peratom(name_, 6).data() : nullptr;
+    const Arrays A(p);
+    double edamp = 0;
+    par::block_reduce<1>(p.size(), scratch_, [&](size_t lo, size_t hi, double* e) {
+      double ed = 0;
+      for (size_t i = lo; i < hi; ++i) {
+        const double im = inv[2 * i], ii = inv[2 * i + 1];
+        if (im == 0.0) continue;
+        double fx = A.fx[i], fy = A.fy[i], tz = A.tz[i];
+        double fz = D2 ? 0.0 : A.fz[i], tx = D2 ? 0.0 : A.tx[i], ty = D2 ? 0.0 : A.ty[i];
+        const double* g = fd ? fd + 6 * i : nullptr;
+        if (g) {
+          fx += g[0]; fy += g[1]; tz += g[5];
+          if (!D2) { fz += g[2]; tx += g[3]; ty += g[4]; }
+        }
+        const double vx = A.vx[i] + im * fx, vy = A.vy[i] + im * fy, wz = A.wz[i] + ii * tz;
+        A.vx[i] = vx; A.vy[i] = vy; A.wz[i] = wz;
+        double vz = 0, wx = 0, wy = 0;
+        if constexpr (!D2) {
+          vz = A.vz[i] + im * fz; wx = A.wx[i] + ii * tx; wy = A.wy[i] + ii * ty;
+        }
+        A.vz[i] = vz; A.wx[i] = wx; A.wy[i] = wy;
+        if (g) {
+          double w = g[0] * vx + g[1] * vy + g[5] * wz;
+          if (!D2) w += g[2] * vz + g[3] * wx + g[4] * wy;
+          ed -= 0.5 * dt * w;
+        }
+        A.x[i] += dt * vx;
+        A.y[i] += dt * vy;
+        if (!D2) A.z[i] += dt * vz;
+      }
+      e[0] += ed;
+    }, &edamp);
+    sim.energy.damping += edamp;
+  }
+
+  template <bool D2>
+  void integrate_second(Simulation& sim) {
+    auto& p = sim.particles;
+    const double dth = 0.5 * sim.dt;
+    const double* __restrict inv = inverse(sim);
+    double* __restrict fd = damped_ ? p.add_peratom(name_, 6).data() : nullptr;
+    const Arrays A(p);
+    const double alpha = alpha_, gamma = gamma_;
+    double edamp = 0;
+    par::block_reduce<1>(p.size(), scratch_, [&](size_t lo, size_t hi, double* e) {
+      double ed = 0;
+      for (size_t i = lo; i < hi; ++i) {
+        const double im = inv[2 * i], ii = inv[2 * i + 1];
+        if (im == 0.0) {
+          if (fd) for (int k = 0; k < 6; ++k) fd[6 * i + k] = 0;
+          continue;
+        }
+        double fx = A.fx[i], fy = A.fy[i], tz = A.tz[i];
+        double fz = D2 ? 0.0 : A.fz[i], tx = D2 ? 0.0 : A.tx[i], ty = D2 ? 0.0 : A.ty[i];
+        double vx = A.vx[i], vy = A.vy[i], wz = A.wz[i];
+        double vz = D2 ? 0.0 : A.vz[i], wx = D2 ? 0.0 : A.wx[i], wy = D2 ? 0.0 : A.wy[i];
+        if (fd) {  // new damping forces from these forces and the half-step velocities, then their work
+          double* g = fd + 6 * i;
+          const double gm = gamma * A.mass[i], gi = gamma * A.inertia[i];
+          const double g0 = -alpha * std::abs(fx) * sgn(vx) - gm * vx;
+          const double g1 = -alpha * std::abs(fy) * sgn(vy) - gm * vy;
+          const double g5 = -alpha * std::abs(tz) * sgn(wz) - gi * wz;
+          double g2 = 0, g3 = 0, g4 = 0;
+          if constexpr (!D2) {
+            g2 = -alpha * std::abs(fz) * sgn(vz) - gm * vz;
+            g3 = -alpha * std::abs(tx) * sgn(wx) - gi * wx;
+            g4 = -alpha * std::abs(ty) * sgn(wy) - gi * wy;
+          }
+          g[0] = g0; g[1] = g1; g[2] = g2; g[3] = g3; g[4] = g4; g[5] = g5;
+          double w = g0 * vx + g1 * vy + g5 * wz;
+          if (!D2) w += g2 * vz + g3 * wx + g4 * wy;
+          ed -= dth * w;
+          fx += g0; fy += g1; tz += g5;
+          if (!D2) { fz += g2; tx += g3; ty += g4; }
+        }
+        A.vx[i] = vx + im * fx;
+        A.vy[i] = vy + im * fy;
+        A.wz[i] = wz + ii * tz;
+        if constexpr (!D2) {
+          A.vz[i] = vz + im * fz;
+          A.wx[i] = wx + ii * tx;
+          A.wy[i] = wy + ii * ty;
+        }
+      }
+      e[0] += ed;
+    }, &edamp);
+    sim.energy.damping += edamp;
+  }
+
   bool selected(const Particles& p, size_t i) const {
     return (p.mask[i] & groupbit) && !(p.mask[i] & skip_) && p.mass[i] > 0;
   }
@@ -149,7 +227,9 @@ class FixNVESphere : public Fix {
   double alpha_ = 0, gamma_ = 0;
   bool damped_ = false;
   uint32_t skip_ = 0;
-  std::string name_;
+  std::string name_, inv_name_;
+  double inv_dt_ = 0;
+  std::vector<double> scratch_;
 };
 
 }  // namespace

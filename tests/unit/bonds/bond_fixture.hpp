@@ -14,6 +14,18 @@
 
 namespace cleave_bonds_test {
 
+// The state slots of bond_style parallel (styles/bond/parallel.cpp, in its cache-line order); the
+// test ParallelSlots.MatchTheStyle checks them against the style's state_names().
+enum PSlot {
+  P_FN, P_FSX, P_FSY, P_MBZ, P_NX, P_NY, P_UN, P_APERT,
+  P_KN, P_KS, P_AREA, P_INER, P_RAD, P_SIGC, P_TAUC, P_TANPHI,
+  P_FSZ, P_MBX, P_MBY, P_MT, P_NZ, P_POLAR, P_LEN, P_NSLOT
+};
+inline const char* const kParallelSlotNames[] = {
+    "fn", "fs_x", "fs_y", "mb_z", "n_x", "n_y", "un", "aperture",
+    "kn", "ks", "A", "I", "radius", "sigma_c", "tau_c", "tan_phi",
+    "fs_z", "mb_x", "mb_y", "mt", "n_z", "J", "length"};
+
 using cleave::Command;
 using cleave::Simulation;
 using cleave::Token;

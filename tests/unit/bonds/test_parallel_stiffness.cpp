@@ -50,7 +50,7 @@ TEST_F(BondParallelElastic, Disks2DNormalStiffnessIsKnA) {
   EXPECT_NEAR(p.fy[b], 0, 1e-12 * an.kn * an.A * d);
   EXPECT_NEAR(p.tz[a], 0, 1e-12 * an.kn * an.A * d * r);
   EXPECT_NEAR(p.tz[b], 0, 1e-12 * an.kn * an.A * d * r);
-  EXPECT_REL(sim.bonds.st(k)[9], an.kn * an.A * d, 1e-9);  // Fn slot, tension positive
+  EXPECT_REL(sim.bonds.st(k)[P_FN], an.kn * an.A * d, 1e-9);  // Fn slot, tension positive
   expect_balanced(an.kn * an.A * d, an.kn * an.A * d * r);
   double kt, kr;
   sim.bond_style->stiffness(sim, k, kt, kr);
@@ -116,9 +116,9 @@ TEST_F(BondParallelElastic, Disks2DUnequalRadiiAndLambda) {
   exec("bond_style parallel emod 20GPa kratio 2.5 lambda 0.7 tensile 1e15 0 shear 1e15 0");
   size_t k = bond(a, b);
   double R = 0.7 * ra, kn = 20e9 / (ra + rb), A = 2 * R * 2.0, I = 2.0 / 3.0 * R * R * R * 2.0;
-  EXPECT_REL(sim.bonds.st(k)[0], R, 1e-15);
-  EXPECT_REL(sim.bonds.st(k)[3], A, 1e-15);
-  EXPECT_REL(sim.bonds.st(k)[4], I, 1e-15);
+  EXPECT_REL(sim.bonds.st(k)[P_RAD], R, 1e-15);
+  EXPECT_REL(sim.bonds.st(k)[P_AREA], A, 1e-15);
+  EXPECT_REL(sim.bonds.st(k)[P_INER], I, 1e-15);
   const double d = 1e-9;
   step({{.i = b, .dx = ex * d, .dy = ey * d}});
   const auto& p = sim.particles;
@@ -186,8 +186,8 @@ TEST_F(BondParallel3D, NormalStiffnessIsKnA) {
 TEST_F(BondParallel3D, ShearStiffnessIsKsAInBothTangents) {
   const double d = 1e-9;
   for (const double* t : {f.t1, f.t2}) {
-    sim.bonds.st(k)[10] = sim.bonds.st(k)[11] = sim.bonds.st(k)[12] = 0;
-    sim.bonds.st(k)[9] = 0;
+    sim.bonds.st(k)[P_FSX] = sim.bonds.st(k)[P_FSY] = sim.bonds.st(k)[P_FSZ] = 0;
+    sim.bonds.st(k)[P_FN] = 0;
     step({{.i = b, .dx = d * t[0], .dy = d * t[1], .dz = d * t[2]}});
     double ref = an.ks * an.A * d;
     EXPECT_REL(F(b, t), -ref, 1e-9);
@@ -205,7 +205,7 @@ TEST_F(BondParallel3D, ShearStiffnessIsKsAInBothTangents) {
 TEST_F(BondParallel3D, BendingStiffnessIsKnI) {
   const double th = 1e-7;
   for (const double* t : {f.t1, f.t2}) {
-    for (int q = 9; q <= 16; ++q) sim.bonds.st(k)[q] = 0;
+    for (int q : {P_FN, P_FSX, P_FSY, P_FSZ, P_MBX, P_MBY, P_MBZ, P_MT}) sim.bonds.st(k)[q] = 0;  // unload
     step({{.i = a, .thx = -th / 2 * t[0], .thy = -th / 2 * t[1], .thz = -th / 2 * t[2]},
           {.i = b, .thx = th / 2 * t[0], .thy = th / 2 * t[1], .thz = th / 2 * t[2]}});
     double ref = an.kn * an.I * th;
@@ -229,7 +229,7 @@ TEST_F(BondParallel3D, TwistingStiffnessIsKsJ) {
   EXPECT_NEAR(T(b, f.t1), 0, 1e-9 * ref);
   EXPECT_NEAR(T(b, f.t2), 0, 1e-9 * ref);
   for (const double* e : {f.n, f.t1, f.t2}) EXPECT_NEAR(F(b, e), 0, 1e-9 * ref / r);
-  EXPECT_REL(sim.bonds.st(k)[16], -ref, 1e-9);  // Mt slot
+  EXPECT_REL(sim.bonds.st(k)[P_MT], -ref, 1e-9);  // Mt slot
   EXPECT_REL(sim.bond_style->energy(sim, k), 0.5 * an.ks * an.J * th * th, 1e-9);
   expect_balanced(ref / r, ref);
 }
@@ -245,10 +245,10 @@ TEST_F(BondParallel3D, RigidRotationCarriesTheLoads) {
          .thx = th / 2 * f.t2[0], .thy = th / 2 * f.t2[1], .thz = th / 2 * f.t2[2]}});
   auto& p = sim.particles;
   double F0[3] = {p.fx[b], p.fy[b], p.fz[b]};
-  double fn0 = sim.bonds.st(k)[9];
+  double fn0 = sim.bonds.st(k)[P_FN];
   double E0 = sim.bond_style->energy(sim, k);
   // moment on b = torque minus the arm's part; compare the bond's own moment slots instead
-  double M0[3] = {sim.bonds.st(k)[13], sim.bonds.st(k)[14], sim.bonds.st(k)[15]};
+  double M0[3] = {sim.bonds.st(k)[P_MBX], sim.bonds.st(k)[P_MBY], sim.bonds.st(k)[P_MBZ]};
   double w[3] = {0.3, -0.5, 0.8};
   double wl = std::sqrt(w[0] * w[0] + w[1] * w[1] + w[2] * w[2]);
   for (double& c : w) c /= wl;
@@ -278,8 +278,8 @@ TEST_F(BondParallel3D, RigidRotationCarriesTheLoads) {
   EXPECT_NEAR(p.fx[b], F1[0], 1e-5 * fmag);
   EXPECT_NEAR(p.fy[b], F1[1], 1e-5 * fmag);
   EXPECT_NEAR(p.fz[b], F1[2], 1e-5 * fmag);
-  for (int q = 0; q < 3; ++q) EXPECT_NEAR(sim.bonds.st(k)[13 + q], M1[q], 1e-5 * mmag);
-  EXPECT_NEAR(sim.bonds.st(k)[9], fn0, 1e-5 * fmag);
+  for (int q = 0; q < 3; ++q) EXPECT_NEAR(sim.bonds.st(k)[q == 0 ? P_MBX : q == 1 ? P_MBY : P_MBZ], M1[q], 1e-5 * mmag);
+  EXPECT_NEAR(sim.bonds.st(k)[P_FN], fn0, 1e-5 * fmag);
   EXPECT_NEAR(sim.bond_style->energy(sim, k), E0, 1e-5 * E0);
 }
 
@@ -354,6 +354,24 @@ TEST_F(BondParallelChain, MixedDisksGiveTheSeriesStiffness) {
   step({{.i = n - 1, .dx = U}});
   double f = relax(n, kb);
   EXPECT_REL(f, -U / compliance, 1e-9);
+}
+
+}  // namespace
+}  // namespace cleave_bonds_test
+
+namespace cleave_bonds_test {
+namespace {
+
+// The slot constants the bond tests use are the style's own layout (state_names in slot order).
+TEST_F(BondParallelElastic, SlotsMatchTheStyle) {
+  box(2, 1.0);
+  int a = add(0, 0, 0, 1e-3), b = add(2e-3, 0, 0, 1e-3);
+  exec("bond_style parallel emod 20GPa kratio 2.5 tensile 1e15 0 shear 1e15 0");
+  bond(a, b);
+  auto names = sim.bond_style->state_names();
+  ASSERT_EQ(names.size(), 24u);
+  EXPECT_EQ(sim.bond_style->state_size() % 8, 0) << "bonds should fill whole cache lines";
+  for (int q = 0; q < P_NSLOT; ++q) EXPECT_EQ(names[q], kParallelSlotNames[q]) << "slot " << q;
 }
 
 }  // namespace

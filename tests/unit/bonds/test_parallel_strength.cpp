@@ -12,7 +12,10 @@ namespace cleave_bonds_test {
 namespace {
 
 constexpr double E = 35e9, K = 1.5;
-enum Slot { RAD, KN, KS, AREA, INER, POLAR, SIGC, TAUC, TANPHI, FN, FSX, FSY, FSZ, MBX, MBY, MBZ, MT };
+enum Slot {
+  RAD = P_RAD, KN = P_KN, KS = P_KS, AREA = P_AREA, INER = P_INER, POLAR = P_POLAR, SIGC = P_SIGC, TAUC = P_TAUC,
+  TANPHI = P_TANPHI, FN = P_FN, FSX = P_FSX, FSY = P_FSY, FSZ = P_FSZ, MBX = P_MBX, MBY = P_MBY, MBZ = P_MBZ, MT = P_MT
+};
 
 class BondParallelBreak : public BondSim {
  protected:
