@@ -654,6 +654,7 @@ void create_in_region(Simulation& sim, const Command& c, Args& a, int type) {
                            achieved);
   }
   add_all(sim, type, g.x, g.y, g.z, radius, rho);
+  sim.particles.shrink_to_fit();
   sim.message(fmt::format("create_particles: {} particles in region '{}': porosity {:.4f} (target {:g}{}), mean "
                           "overlap {:.3f}% of the mean radius (max {:.2f}%), {} iterations{}",
                           radius.size(), reg.id, 1.0 - sum / measure, porosity, sampled ? ", region area sampled" : "",

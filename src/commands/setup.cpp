@@ -26,6 +26,7 @@ void cmd_dimension(Simulation& sim, const Command& c) {
   if (d != 2 && d != 3) c.fail_at(0, fmt::format("dimension must be 2 or 3, not {}", d));
   a.expect_end();
   if (sim.domain.exists) c.fail("dimension must be set before create_box");
+  if (sim.bond_style) c.fail("dimension must be set before bond_style (a bond style lays out its state for the dimension)");
   sim.domain.dimension = static_cast<int>(d);
   sim.domain.periodic[2] = d == 2;  // 2D: z is periodic (LAMMPS's rule); 3D starts non-periodic
 }

@@ -129,6 +129,9 @@ void cmd_create_bonds(Simulation& sim, const Command& c) {
   for (size_t k = 0; k < sim.bonds.size(); ++k) existing.emplace_back(sim.bonds.tag_a[k], sim.bonds.tag_b[k]);
   std::sort(existing.begin(), existing.end());
   size_t before = sim.bonds.size();
+  // The pairs first, then exactly as much room as they need (no doubling growth: the peak memory of a
+  // large specimen is set here).
+  std::vector<std::pair<int, int>> pairs;
   for (size_t i = 0; i < p.size(); ++i) {
     if (!(p.mask[i] & bit)) continue;
     for (int q = nl.first[i]; q < nl.first[i + 1]; ++q) {
@@ -138,11 +141,15 @@ void cmd_create_bonds(Simulation& sim, const Command& c) {
              dz = sim.domain.min_image(2, p.z[j] - p.z[i]);
       double g = std::sqrt(dx * dx + dy * dy + dz * dz) - p.radius[i] - p.radius[j];
       if (g >= gap && !(gap == 0 && g <= 0)) continue;
-      int64_t ta = p.tag[i], tb = p.tag[j];
-      if (std::binary_search(existing.begin(), existing.end(), std::make_pair(ta, tb))) continue;
-      size_t k = sim.bonds.add(ta, tb, static_cast<int>(i), j);
-      sim.bond_style->init_bond(sim, k, static_cast<int>(i), j);
+      if (std::binary_search(existing.begin(), existing.end(), std::make_pair(p.tag[i], p.tag[j]))) continue;
+      pairs.emplace_back(static_cast<int>(i), j);
     }
+  }
+  nl.clear();
+  sim.bonds.reserve(before + pairs.size());
+  for (auto [i, j] : pairs) {
+    size_t k = sim.bonds.add(p.tag[i], p.tag[j], i, j);
+    sim.bond_style->init_bond(sim, k, i, j);
   }
   size_t made = sim.bonds.size() - before;
   double coord = p.size() ? 2.0 * made / p.size() : 0;

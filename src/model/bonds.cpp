@@ -59,6 +59,11 @@ void BondStore::gather_forces(Particles& p, int dim) {
   }
 }
 
+void BondStore::reserve(size_t n) {
+  tag_a.reserve(n); tag_b.reserve(n); ia.reserve(n); ib.reserve(n); broken.reserve(n);
+  state.reserve(n * static_cast<size_t>(nstate));
+}
+
 size_t BondStore::add(int64_t a, int64_t b, int i, int j) {
   ++version;
   tag_a.push_back(a); tag_b.push_back(b); ia.push_back(i); ib.push_back(j); broken.push_back(0);

@@ -59,6 +59,7 @@ struct BondStore {
   double* st(size_t k) { return state.data() + k * nstate; }
   const double* st(size_t k) const { return state.data() + k * nstate; }
   size_t add(int64_t a, int64_t b, int i, int j);
+  void reserve(size_t n);  // room for n bonds in all (before a batch of add())
   // After sort/deletion: recompute ia/ib; bonds to deleted particles are dropped.
   void refresh_indices(const Particles& p);
   void clear();

@@ -92,6 +92,10 @@ void Particles::rebuild_map() {
   }
 }
 
+void Particles::shrink_to_fit() {
+  for_each_array([](auto& v, int) { v.shrink_to_fit(); });
+}
+
 void Particles::clear() {
   for_each_array([](auto& v, int) { v.clear(); });
   extra_.clear();

@@ -44,6 +44,7 @@ class Particles {
   void set_next_tag(int64_t t) { next_tag_ = t; }
   void rebuild_map();
   void clear();
+  void shrink_to_fit();  // release the spare capacity of every array (after a large creation)
   double max_radius() const;
 
  private:

@@ -47,15 +47,16 @@ class BondParallel : public BondStyle {
       "[microcracks FRACTION APERTURE] [rate C RATE0]";
 
   // State slots of a bond (BondStore::state), in this order; see state_names().
-  // Laid out by cache line (BondStore::state is line aligned, 24 slots = 3 lines per bond): the loads
-  // a 2D step writes in line 0, the constants it reads in line 1, what only 3D (or the rate effect)
-  // uses in line 2, so a 2D step reads two lines per bond and writes one.
+  // Laid out by cache line (BondStore::state is line aligned, 8 slots a line): the loads a 2D step
+  // writes in line 0, the constants it reads in line 1; line 2 holds what only 3D uses and exists
+  // only in 3D. A 2D bond is two lines (16 slots), read once and one written per step; 3D is three.
   enum Slot : int {
     FN, FSX, FSY, MBZ, NX, NY, UN, APERT,          // line 0
-    KN, KS, AREA, INER, RAD, SIGC, TAUC, TANPHI,   // line 1
-    FSZ, MBX, MBY, MT, NZ, POLAR, LEN, PAD,        // line 2
-    NSLOT
+    KN, KS, AREA, INER, RAD, SIGC, TAUC, LEN,      // line 1
+    FSZ, MBX, MBY, MT, NZ, POLAR, PAD1, PAD2,      // line 2 (3D)
+    NSLOT3
   };
+  static constexpr int NSLOT2 = FSZ;
 
   explicit BondParallel(StyleArgs& sa) : BondStyle(sa) {
     Args& a = sa.args;
@@ -119,19 +120,21 @@ class BondParallel : public BondStyle {
     }
     rng_ = Rng(seed_);
     last_step_ = sa.sim.step;
+    dim_ = sa.sim.domain.dimension;
   }
 
-  int state_size() const override { return NSLOT; }
+  int state_size() const override { return dim_ == 2 ? NSLOT2 : NSLOT3; }
   std::vector<std::string> state_names() const override {
-    return {"fn", "fs_x", "fs_y", "mb_z", "n_x", "n_y", "un", "aperture",
-            "kn", "ks", "A", "I", "radius", "sigma_c", "tau_c", "tan_phi",
-            "fs_z", "mb_x", "mb_y", "mt", "n_z", "J", "length", "unused"};
+    std::vector<std::string> n{"fn", "fs_x", "fs_y", "mb_z", "n_x", "n_y", "un", "aperture",
+                               "kn", "ks", "A", "I", "radius", "sigma_c", "tau_c", "length"};
+    if (dim_ == 3) n.insert(n.end(), {"fs_z", "mb_x", "mb_y", "mt", "n_z", "J", "unused", "unused"});
+    return n;
   }
 
   void init_bond(Simulation& sim, size_t k, int i, int j) override {
     const auto& p = sim.particles;
     double* s = sim.bonds.st(k);
-    for (int q = 0; q < NSLOT; ++q) s[q] = 0;
+    for (int q = 0; q < state_size(); ++q) s[q] = 0;
     double R = lambda_ * std::min(p.radius[i], p.radius[j]);
     const double pi = std::numbers::pi;
     s[RAD] = R;
@@ -139,7 +142,6 @@ class BondParallel : public BondStyle {
       double t = sim.domain.thickness;
       s[AREA] = 2 * R * t;
       s[INER] = 2.0 / 3.0 * R * R * R * t;
-      s[POLAR] = 0;
     } else {
       s[AREA] = pi * R * R;
       s[INER] = 0.25 * pi * R * R * R * R;
@@ -149,9 +151,8 @@ class BondParallel : public BondStyle {
     s[KS] = s[KN] / kratio_;
     s[SIGC] = ten_.draw(rng_);
     s[TAUC] = has_cohesion_ ? cohesion_ : shr_.draw(rng_);
-    s[TANPHI] = tan_phi_;
     Pair ps = pair_state(sim, i, j, sim.domain.dimension);
-    set_normal(s, ps.n);
+    set_normal(s, ps.n, dim_);
     s[LEN] = p.radius[i] + p.radius[j];
     // Drawn after the strengths so that switching microcracks on leaves every strength unchanged.
     if (crack_fraction_ > 0 && rng_.uniform() < crack_fraction_) s[APERT] = std::max(aperture_, 1e-300);
@@ -184,20 +185,32 @@ class BondParallel : public BondStyle {
 
   double energy(const Simulation& sim, size_t k) const override {
     if (sim.bonds.broken[k]) return 0.0;
-    return strain_energy(sim.bonds.st(k));
+    return strain_energy(sim.bonds.st(k), dim_);
   }
 
  private:
-  static void set_normal(double* s, V3 n) { s[NX] = n.x; s[NY] = n.y; s[NZ] = n.z; }
-  static void clear_loads(double* s) {
-    for (int q : {FN, FSX, FSY, FSZ, MBX, MBY, MBZ, MT}) s[q] = 0;
+  // (slots of line 2 exist only in 3D)
+  static void set_normal(double* s, V3 n, int dim) {
+    s[NX] = n.x; s[NY] = n.y;
+    if (dim == 3) s[NZ] = n.z;
   }
-  static double strain_energy(const double* s) {
-    double ka = s[KN] * s[AREA], ksa = s[KS] * s[AREA], kb = s[KN] * s[INER], kt = s[KS] * s[POLAR];
-    double fs2 = s[FSX] * s[FSX] + s[FSY] * s[FSY] + s[FSZ] * s[FSZ];
-    double mb2 = s[MBX] * s[MBX] + s[MBY] * s[MBY] + s[MBZ] * s[MBZ];
+  static void clear_loads(double* s, int dim) {
+    for (int q : {FN, FSX, FSY, MBZ}) s[q] = 0;
+    if (dim == 3) for (int q : {FSZ, MBX, MBY, MT}) s[q] = 0;
+  }
+  static double strain_energy(const double* s, int dim) {
+    double ka = s[KN] * s[AREA], ksa = s[KS] * s[AREA], kb = s[KN] * s[INER];
+    double fs2 = s[FSX] * s[FSX] + s[FSY] * s[FSY];
+    double mb2 = s[MBZ] * s[MBZ];
+    double kt = 0, mt = 0;
+    if (dim == 3) {
+      fs2 += s[FSZ] * s[FSZ];
+      mb2 += s[MBX] * s[MBX] + s[MBY] * s[MBY];
+      kt = s[KS] * s[POLAR];
+      mt = s[MT];
+    }
     double e = 0.5 * (s[FN] * s[FN] / ka + fs2 / ksa + mb2 / kb);
-    if (kt > 0) e += 0.5 * s[MT] * s[MT] / kt;
+    if (kt > 0) e += 0.5 * mt * mt / kt;
     return e;
   }
 
@@ -226,7 +239,7 @@ class BondParallel : public BondStyle {
       if (dt != 0) s[UN] += dt * dot(ps.vrel, ps.nm);
       double Fc = s[KN] * s[AREA] * std::min(0.0, s[UN] + s[APERT]);
       s[FN] = Fc;
-      set_normal(s, n);
+      set_normal(s, n, D);
       e = 0.5 * Fc * Fc / (s[KN] * s[AREA]);
       put<D>(f, ps, (-Fc) * n, V3{});
       return;
@@ -272,7 +285,7 @@ class BondParallel : public BondStyle {
     s[FN] = Fn; s[MT] = Mt;
     s[FSX] = Fs.x; s[FSY] = Fs.y; s[FSZ] = Fs.z;
     s[MBX] = Mb.x; s[MBY] = Mb.y; s[MBZ] = Mb.z;
-    set_normal(s, n);
+    set_normal(s, n, D);
 
     // Strength: tension first (sigma at the periphery), then shear (Coulomb when tan_phi > 0).
     const double R = s[RAD], A = s[AREA];
@@ -287,14 +300,14 @@ class BondParallel : public BondStyle {
     }
     int mode = 0;
     if (sigma >= gain * s[SIGC]) mode = static_cast<int>(CrackMode::Tensile);
-    else if (tau >= gain * s[TAUC] - sig_n * s[TANPHI]) mode = static_cast<int>(CrackMode::Shear);
+    else if (tau >= gain * s[TAUC] - sig_n * tan_phi_) mode = static_cast<int>(CrackMode::Shear);
     if (mode) {
-      e = strain_energy(s);
+      e = strain_energy(s, D);
       fail = static_cast<char>(mode);
-      clear_loads(s);
+      clear_loads(s, D);
       return;
     }
-    e = strain_energy(s);
+    e = strain_energy(s, D);
     put<D>(f, ps, (-Fn) * n + Fs, Mb + Mt * n);
   }
 
@@ -370,14 +383,14 @@ class BondParallel : public BondStyle {
     }
     int mode = 0;
     if (sigma >= gain * s[SIGC]) mode = static_cast<int>(CrackMode::Tensile);
-    else if (tau >= gain * s[TAUC] - sig_n * s[TANPHI]) mode = static_cast<int>(CrackMode::Shear);
+    else if (tau >= gain * s[TAUC] - sig_n * tan_phi_) mode = static_cast<int>(CrackMode::Shear);
     if (mode) [[unlikely]] {
-      e = strain_energy(s);
-      clear_loads(s);
+      e = strain_energy(s, 2);
+      clear_loads(s, 2);
       f[0] = f[1] = f[2] = f[3] = 0;
       return mode;
     }
-    if (tally) e = strain_energy(s);
+    if (tally) e = strain_energy(s, 2);
     const double Fx = -Fn * nx + Fsx, Fy = -Fn * ny + Fsy;
     const double fs_t = Fsx * tx + Fsy * ty;  // torque of F about a centre: arm along n times fs
     f[0] = Fx; f[1] = Fy;
@@ -407,13 +420,14 @@ class BondParallel : public BondStyle {
     char* __restrict fail;
   };
   template <bool Tally>
-  static double block_2d(const Block2D& B, size_t lo, size_t hi, double dt, double beta, int& nfail) {
+  static double block_2d(const Block2D& B, size_t lo, size_t hi, double dt, double beta, double tan_phi,
+                          int& nfail) {
     double stored = 0, nf = 0;
     const double hd = 0.5 * dt;
     const bool upd = dt != 0;
 #pragma omp simd reduction(+ : stored, nf)
     for (size_t k = lo; k < hi; ++k) {
-      double* s = B.state + k * NSLOT;
+      double* s = B.state + k * NSLOT2;
       double* f = B.f + k * 4;
       const int a = B.ia[k], b = B.ib[k];
       const double dx = B.x[b] - B.x[a], dy = B.y[b] - B.y[a];
@@ -459,7 +473,7 @@ class BondParallel : public BondStyle {
       const double sigma = sig_n + beta * std::abs(Mz) * s[RAD] / s[INER];
       const double tau = std::sqrt(Fsx * Fsx + Fsy * Fsy) * invA;
       // tension first, then shear (CrackMode: 1 tensile, 2 shear)
-      const bool ten = sigma >= s[SIGC], shr = tau >= s[TAUC] - sig_n * s[TANPHI];
+      const bool ten = sigma >= s[SIGC], shr = tau >= s[TAUC] - sig_n * tan_phi;
       const bool skip = open | gone;
       const int mode = skip ? 0 : (ten ? 1 : (shr ? 2 : 0));
       // State: a broken bond's loads stay cleared, an open microcrack carries only its closure force.
@@ -518,15 +532,16 @@ class BondParallel : public BondStyle {
       const double beta = beta_;
       par::block_reduce<2>(nb, scratch_, [&](size_t lo, size_t hi, double* sm) {
         int nf = 0;
-        sm[0] += tally ? block_2d<true>(blk, lo, hi, dt, beta, nf) : block_2d<false>(blk, lo, hi, dt, beta, nf);
+        sm[0] += tally ? block_2d<true>(blk, lo, hi, dt, beta, tan_phi_, nf)
+                       : block_2d<false>(blk, lo, hi, dt, beta, tan_phi_, nf);
         sm[1] += nf;
       }, sums);
       if (sums[1] > 0)  // the failed bonds' released energy, then their loads are cleared
         for (size_t k = 0; k < nb; ++k)
           if (fail[k]) {
             double* st = B.st(k);
-            eb[k] = strain_energy(st);
-            clear_loads(st);
+            eb[k] = strain_energy(st, 2);
+            clear_loads(st, 2);
           }
     } else if constexpr (D == 2) {
       const auto& p = sim.particles;
@@ -585,6 +600,7 @@ class BondParallel : public BondStyle {
   uint64_t seed_ = 12345;
   Rng rng_;
   int64_t last_step_ = 0;
+  int dim_ = 3;  // the state layout (2D: 16 slots, 3D: 24)
 };
 
 }  // namespace

@@ -14,17 +14,17 @@
 
 namespace cleave_bonds_test {
 
-// The state slots of bond_style parallel (styles/bond/parallel.cpp, in its cache-line order); the
-// test ParallelSlots.MatchTheStyle checks them against the style's state_names().
+// The state slots of bond_style parallel (styles/bond/parallel.cpp, in its cache-line order: 16 in 2D,
+// 24 in 3D); the test SlotsMatchTheStyle checks them against the style's state_names().
 enum PSlot {
   P_FN, P_FSX, P_FSY, P_MBZ, P_NX, P_NY, P_UN, P_APERT,
-  P_KN, P_KS, P_AREA, P_INER, P_RAD, P_SIGC, P_TAUC, P_TANPHI,
-  P_FSZ, P_MBX, P_MBY, P_MT, P_NZ, P_POLAR, P_LEN, P_NSLOT
+  P_KN, P_KS, P_AREA, P_INER, P_RAD, P_SIGC, P_TAUC, P_LEN,
+  P_FSZ, P_MBX, P_MBY, P_MT, P_NZ, P_POLAR, P_PAD1, P_PAD2, P_NSLOT3
 };
 inline const char* const kParallelSlotNames[] = {
     "fn", "fs_x", "fs_y", "mb_z", "n_x", "n_y", "un", "aperture",
-    "kn", "ks", "A", "I", "radius", "sigma_c", "tau_c", "tan_phi",
-    "fs_z", "mb_x", "mb_y", "mt", "n_z", "J", "length"};
+    "kn", "ks", "A", "I", "radius", "sigma_c", "tau_c", "length",
+    "fs_z", "mb_x", "mb_y", "mt", "n_z", "J", "unused", "unused"};
 
 using cleave::Command;
 using cleave::Simulation;

@@ -369,9 +369,16 @@ TEST_F(BondParallelElastic, SlotsMatchTheStyle) {
   exec("bond_style parallel emod 20GPa kratio 2.5 tensile 1e15 0 shear 1e15 0");
   bond(a, b);
   auto names = sim.bond_style->state_names();
-  ASSERT_EQ(names.size(), 24u);
-  EXPECT_EQ(sim.bond_style->state_size() % 8, 0) << "bonds should fill whole cache lines";
-  for (int q = 0; q < P_NSLOT; ++q) EXPECT_EQ(names[q], kParallelSlotNames[q]) << "slot " << q;
+  ASSERT_EQ(names.size(), 16u) << "2D: two cache lines per bond";
+  EXPECT_EQ(sim.bond_style->state_size(), 16);
+  for (int q = 0; q < 16; ++q) EXPECT_EQ(names[q], kParallelSlotNames[q]) << "slot " << q;
+}
+
+TEST_F(BondParallel3D, SlotsMatchTheStyle) {
+  auto names = sim.bond_style->state_names();
+  ASSERT_EQ(names.size(), 24u) << "3D: three cache lines per bond";
+  EXPECT_EQ(sim.bonds.nstate, 24);
+  for (int q = 0; q < P_NSLOT3; ++q) EXPECT_EQ(names[q], kParallelSlotNames[q]) << "slot " << q;
 }
 
 }  // namespace

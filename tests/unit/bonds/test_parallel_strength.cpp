@@ -14,7 +14,7 @@ namespace {
 constexpr double E = 35e9, K = 1.5;
 enum Slot {
   RAD = P_RAD, KN = P_KN, KS = P_KS, AREA = P_AREA, INER = P_INER, POLAR = P_POLAR, SIGC = P_SIGC, TAUC = P_TAUC,
-  TANPHI = P_TANPHI, FN = P_FN, FSX = P_FSX, FSY = P_FSY, FSZ = P_FSZ, MBX = P_MBX, MBY = P_MBY, MBZ = P_MBZ, MT = P_MT
+  FN = P_FN, FSX = P_FSX, FSY = P_FSY, FSZ = P_FSZ, MBX = P_MBX, MBY = P_MBY, MBZ = P_MBZ, MT = P_MT
 };
 
 class BondParallelBreak : public BondSim {
@@ -353,7 +353,6 @@ TEST_F(BondParallelArgs, UnitsAndDefaults) {
   EXPECT_REL(s[KN], 35e9 / 2e-3, 1e-15);
   EXPECT_REL(s[KS], 35e9 / 2e-3 / 1.5, 1e-15);
   EXPECT_REL(s[RAD], 1e-3, 1e-15);  // lambda 1
-  EXPECT_EQ(s[TANPHI], 0.0);
   EXPECT_EQ(s[FN], 0.0);
 }
 
