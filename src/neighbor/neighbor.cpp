@@ -70,6 +70,30 @@ void NeighborList::gather_forces(Particles& p, int dim) {
   if (fbuf.size() < np * fstride(dim)) return;  // no contact loop has run on this list
   const double* fb = fbuf.data();
   const char* tc = touch.data();
+  // Few contacts among many listed pairs (a bonded specimen before it fails): one pass over the
+  // touching pairs in pair order is much cheaper than visiting every pair twice. Which way is taken
+  // depends on the contacts only, never on the thread count, so the bits are the same for any.
+  size_t ntouch = 0;
+  for (size_t q = 0; q < np; ++q) ntouch += tc[q] != 0;
+  if (ntouch * 16 < np) {
+    const int* nb = nbr.data();
+    for (size_t i = 0; i < n; ++i)
+      for (int q = first[i]; q < first[i + 1]; ++q) {
+        if (!tc[q]) continue;
+        const int j = nb[q];
+        const double* f = fb + static_cast<size_t>(q) * fstride(dim);
+        if (dim == 2) {
+          p.fx[i] -= f[0]; p.fy[i] -= f[1]; p.tz[i] += f[2];
+          p.fx[j] += f[0]; p.fy[j] += f[1]; p.tz[j] += f[3];
+        } else {
+          p.fx[i] -= f[0]; p.fy[i] -= f[1]; p.fz[i] -= f[2];
+          p.tx[i] += f[3]; p.ty[i] += f[4]; p.tz[i] += f[5];
+          p.fx[j] += f[0]; p.fy[j] += f[1]; p.fz[j] += f[2];
+          p.tx[j] += f[6]; p.ty[j] += f[7]; p.tz[j] += f[8];
+        }
+      }
+    return;
+  }
   const int *fi = first.data(), *tf = tfirst_.data(), *tp = tpair_.data();
   double *FX = p.fx.data(), *FY = p.fy.data(), *FZ = p.fz.data();
   double *TX = p.tx.data(), *TY = p.ty.data(), *TZ = p.tz.data();
