@@ -3,8 +3,10 @@
 
 ucs_flaw via tools/ucs_sweep.py for alpha = 0 and intact: results.csv has the documented columns,
 tensile cracks outnumber shear cracks, the run passed its peak, and the energy balance closes to 1 %
-of the boundary work. Honest scope: the dip-angle trend of the paper is NOT asserted here, because
-the quick resolution does not resolve the 1 mm flaw (see examples/ucs_flaw/README.md).
+of the boundary work. brazilian at quick resolution: the run stops at a split (not at the crushing of
+the pole particles), with a tensile strength in a sane range and mostly tensile cracks. Honest scope:
+the dip-angle trend of the paper is NOT asserted here, because the quick resolution does not resolve
+the 1 mm flaw (see examples/ucs_flaw/README.md).
 Run: /usr/bin/python3 tests/decks/test_examples.py path/to/cleave
 """
 import csv
@@ -52,6 +54,20 @@ def main():
                 worst = max(abs(t["ebalance"][i]) / wb[i] for i in range(len(wb)) if wb[i] > 1e-3 * max(wb))
                 check(f"{a}: energy balance within 1 %", worst < 0.01, f"{worst:.4f}")
                 check(f"{a}: run passed its peak", t["v_stress"][-1] < 0.7 * max(t["v_stress"]), "")
+        bz = os.path.join(tmp, "brazilian")
+        os.makedirs(bz)
+        r = subprocess.run([cleave, "-in", os.path.join(ROOT, "examples", "brazilian", "in.brazilian"), "-var", "res",
+                            "quick", "-screen", "none"], cwd=bz, capture_output=True, text=True, timeout=900,
+                           env=dict(os.environ, OMP_NUM_THREADS="1"))
+        check("brazilian runs", r.returncode == 0, r.stderr[-2000:])
+        if r.returncode == 0:
+            text = open(os.path.join(bz, "log.cleave")).read()
+            st = [float(l.split()[1]) for l in text.splitlines() if l.startswith("tensile_strength_MPa")]
+            check("brazilian: split detected", "split 1" in text, text[-500:])
+            # A pole-crushing stop gives ~0.1 MPa; the split of the calibrated set ~18-20 MPa.
+            check("brazilian: tensile strength in range", len(st) == 1 and 2 < st[0] < 60, str(st))
+            t = logfile.thermo(os.path.join(bz, "log.cleave"), ["v_sigma_t", "ntensile", "nshear"], block=0)
+            check("brazilian: tensile cracks outnumber shear", t["ntensile"][-1] > t["nshear"][-1], "")
     for f in failed:
         print("FAIL", f)
     print(f"{passed} passed, {len(failed)} failed")
