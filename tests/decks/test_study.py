@@ -2,7 +2,11 @@
 """Tests of tools/cleave_study (`cleave compare | diagnose | calibrate`), ending with the tests on data with a
 hidden effect (issue 5).
 
-Usage: /usr/bin/python3 tests/decks/test_study.py /path/to/build/cleave [--only NAME[,NAME]] [-j N]
+Usage: /usr/bin/python3 tests/decks/test_study.py /path/to/build/cleave [--only NAME[,NAME]] [--fast] [-j N]
+
+`--fast` runs the subset of `make test` (ctest deck_test_study_fast): the fast checks, `cleave compare` end
+to end and two hidden-effect scenarios (strength_heterogeneity, none); without it every test runs (ctest
+deck_test_study, label `study`, `make test-study`).
 
 Fast checks first (catalogue, hooks, manifest, error definition, extraction, templates, a user effect
 declared in YAML only, `cleave compare` end to end). Then, for every effect of the catalogue, a test makes
@@ -339,10 +343,49 @@ def hidden_not_in_catalogue_is_not_credited():
 
 # ----------------------------------------------------------------------------------------------------------
 
+# the subset of the normal `make test`: every check that runs no diagnosis, and two hidden-effect scenarios (one
+# hidden effect that diagnose must find and calibrate must recover, and none, where nothing may be blamed)
+FAST = {"catalogue_has_every_effect_with_docs", "hooks_join_and_conflict", "units_and_normalised_coordinates",
+        "manifest_and_error_definition", "extraction_is_the_same_for_measured_and_simulated",
+        "templates_run_with_and_without_hooks", "user_effect_from_yaml_only", "compare_end_to_end",
+        "separating_test_specs", "hidden_strength_heterogeneity", "hidden_none_blames_nothing"}
+
+
+def write_results(path):
+    """The outcome of every hidden-effect scenario that ran (rank of the hidden effect, explained share, error
+    history, recovered parameter, wall time) as YAML."""
+    out = {}
+    for name, res in RESULTS.items():
+        d = {"seconds": round(res.get("seconds", 0), 1)}
+        if "error" in res:
+            d["failed"] = res["error"]
+        dg = res.get("diagnose") or {}
+        rk = dg.get("ranking") or []
+        d["ranking"] = [{"effect": r["effect"], "explained": r["explained"], "blamed": r["blamed"]} for r in rk[:3]]
+        d["blamed"] = dg.get("blamed")
+        d["errors"] = dg.get("errors")
+        hid = list(hidden.SCENARIOS[name][0])
+        if hid:
+            d["rank_of_hidden"] = next((i + 1 for i, r in enumerate(rk) if r["effect"] == hid[0]), None)
+        cal = res.get("calibrate")
+        if cal:
+            d["error_history"] = [{"stage": h["stage"], "error": h["error"]} for h in cal["error_history"]]
+            p = hidden.SCENARIOS[name][2]
+            d["parameter"] = {"name": p, "true": hidden.SCENARIOS[name][0][hid[0]][p],
+                              "recovered": cal["model"]["effects"].get(hid[0], {}).get(p),
+                              "identifiable": cal.get("identifiable", {}).get(f"{hid[0]}.{p}")}
+        out[name] = d
+    with open(path, "w") as fh:
+        yaml.safe_dump(out, fh, sort_keys=False)
+
+
 def main():
     global CLEAVE, TMP, JOBS, CACHE
     args = sys.argv[1:]
     only = None
+    if "--fast" in args:
+        args.remove("--fast")
+        only = set(FAST)
     if "--only" in args:
         i = args.index("--only")
         only = set(args[i + 1].split(","))
@@ -376,6 +419,11 @@ def main():
             continue
         passed += 1
         print(f"PASS {fn.__name__} ({time.time() - t1:.0f} s)", flush=True)
+    if RESULTS:
+        for res in RESULTS.values():
+            print("  " + hidden.summary(res))
+        if keep:
+            write_results(os.path.join(TMP, "hidden_results.yaml"))
     if not keep:
         shutil.rmtree(TMP, ignore_errors=True)
     print(f"{passed} passed, {len(failed)} failed" + (f", {skipped} skipped" if skipped else "")

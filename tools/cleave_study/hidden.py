@@ -33,7 +33,10 @@ SCENARIOS = {
     "platen_friction": ({"platen_friction": {"mu": 0.5}}, {}, "mu"),
     "crack_closure": ({"crack_closure": {"fraction": 0.2, "aperture": 3e-7}}, {}, "fraction"),
     "rate_dependence": ({"rate_dependence": {"c": 0.2, "rate0": 1.0}}, {}, "c"),
-    "flaw_filling": ({"flaw_filling": {"fill_strength": 0.5, "fill_stiffness": 0.8}}, {}, "fill_strength"),
+    # a fill at 0.25 of the bond strength: half-way between the open flaw (0: about half the intact strength
+    # of the campaign's flawed specimen) and no flaw (at 0.5 and above the filled flaw is nearly intact, the
+    # strength saturates and fill_strength cannot be told from any larger value)
+    "flaw_filling": ({"flaw_filling": {"fill_strength": 0.25, "fill_stiffness": 0.8}}, {}, "fill_strength"),
     "rolling_resistance": ({"rolling_resistance": {"mu_r": 0.5}}, {}, "mu_r"),
     "none": ({}, {}, None),
     # not in the catalogue: bond shear strength growing with the normal stress (a Coulomb friction angle of
@@ -44,11 +47,14 @@ SCENARIOS = {
 
 def campaign(size="small"):
     """The synthetic lab campaign: intact (with lateral gauges and a crack count), short (h = w), flawed at 0
-    degrees, intact at a 4x faster loading rate, and a Brazilian disc."""
+    degrees, intact at a 4x faster loading rate, and a Brazilian disc. The flaw is 2.4 mm wide, more than a
+    particle diameter (1.2-1.8 mm for rmin 0.6 mm): a 1.2 mm slot deletes a broken row of particles that the
+    packing bridges, and the 'open flaw' then weakens the specimen by only ~8 % (against about 55 % for the
+    2.4 mm slot, as the reference study's 0-degree flaw), which leaves a flaw filling nothing to change."""
     if size == "small":
-        w, h, fl, fw, d = 16, 32, 8, 1.2, 20
+        w, h, fl, fw, d = 16, 32, 8, 2.4, 20
     else:
-        w, h, fl, fw, d = 25, 50, 12.5, 1.2, 30
+        w, h, fl, fw, d = 25, 50, 12.5, 2.4, 30
     sp = {"width_mm": w, "height_mm": h}
     rate = 0.2 / (h * 1e-3)       # 0.1 m/s per platen
     return [

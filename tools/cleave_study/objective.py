@@ -159,3 +159,59 @@ class Evaluator:
     def error(self, st, label=None):
         r, sim, res = self.evaluate([st], label)[0]
         return self.obj.error(r), r, sim, res
+
+
+# ---------------------------------------------------------------------------------------------------------
+# The significance of an added effect: the extra-sum-of-squares F test of nested least-squares fits (no scipy)
+
+def _betacf(a, b, x, itmax=300, eps=3e-14):
+    """Continued fraction of the regularised incomplete beta function (Lentz; Numerical Recipes 6.4)."""
+    tiny = 1e-300
+    qab, qap, qam = a + b, a + 1.0, a - 1.0
+    c, d = 1.0, 1.0 - qab * x / qap
+    d = 1.0 / (d if abs(d) > tiny else tiny)
+    h = d
+    for m in range(1, itmax + 1):
+        m2 = 2 * m
+        aa = m * (b - m) * x / ((qam + m2) * (a + m2))
+        d = 1.0 + aa * d
+        d = 1.0 / (d if abs(d) > tiny else tiny)
+        c = 1.0 + aa / c
+        c = c if abs(c) > tiny else tiny
+        h *= d * c
+        aa = -(a + m) * (qab + m) * x / ((a + m2) * (qap + m2))
+        d = 1.0 + aa * d
+        d = 1.0 / (d if abs(d) > tiny else tiny)
+        c = 1.0 + aa / c
+        c = c if abs(c) > tiny else tiny
+        de = d * c
+        h *= de
+        if abs(de - 1.0) < eps:
+            break
+    return h
+
+
+def betainc(a, b, x):
+    """Regularised incomplete beta function I_x(a, b)."""
+    if x <= 0.0:
+        return 0.0
+    if x >= 1.0:
+        return 1.0
+    lbt = math.lgamma(a + b) - math.lgamma(a) - math.lgamma(b) + a * math.log(x) + b * math.log(1.0 - x)
+    if x < (a + 1.0) / (a + b + 2.0):
+        return math.exp(lbt) * _betacf(a, b, x) / a
+    return 1.0 - math.exp(lbt) * _betacf(b, a, 1.0 - x) / b
+
+
+def f_test(chi2_base, chi2_effect, p, nu):
+    """F = ((chi2_base - chi2_effect) / p) / (chi2_effect / nu) and its p-value P(F(p, nu) > F): does a fit
+    with p more parameters (nu degrees of freedom left) lower chi^2 by more than the noise of its own residual
+    would? The residual variance is estimated from the fit, so the test holds whether the stated
+    uncertainties are right, too wide (synthetic data with 2 % noise against 3-5 % floors) or too narrow."""
+    if p <= 0 or nu <= 0:
+        return math.nan, math.nan
+    d = max(chi2_base - chi2_effect, 0.0)
+    if chi2_effect <= 0.0:
+        return (math.inf, 0.0) if d > 0 else (0.0, 1.0)
+    F = (d / p) / (chi2_effect / nu)
+    return F, betainc(0.5 * nu, 0.5 * p, nu / (nu + p * F))

@@ -156,9 +156,11 @@ def write(sess, res, outdir):
         rep["indistinguishable"] = _clean(res["ambiguous"])
         rep["not_testable"] = res["skipped"]
         rep["unexplained"] = _clean(res["unexplained"])
-        rep["criteria"] = {"blamed_if": f"explained >= {res['min_explained']} and delta_chi2 = n_eff "
-                                        f"(E_base^2 - E_effect^2) >= {res['significance']} (n_eff = "
-                                        f"{sess.obj.n_eff:.1f})",
+        rep["criteria"] = {"blamed_if": f"explained >= {res['min_explained']} and significant: the F test of the "
+                                        f"effect's fit against the base calibration, F = (delta chi^2 / p) / "
+                                        f"(chi^2_effect / nu), chi^2 = n_eff E^2 (n_eff = {sess.obj.n_eff:.1f}), "
+                                        f"p effect parameters, nu = n_eff - all fitted parameters, has a p-value "
+                                        f"<= {res['alpha']} (delta chi^2 >= {res['significance']} when nu < 1)",
                            "explained": "1 - (E_effect / E_base_calibrated)^2, E_effect the error of the "
                                         "local fit of the effect's parameters with the base ones",
                            "identifiable": "relative standard deviation of the fitted parameter below 10 % "
@@ -207,9 +209,9 @@ def verdict(res):
         return text
     eb = res["base"]["error"]
     best = res["ranking"][0] if res["ranking"] else None
-    if best is None or best.get("delta_chi2", 0) < res["significance"]:
+    if best is None or not best.get("significant", False):
         return (f"nothing to blame: after the base calibration (error {eb:.2f}) no effect improves the fit by more "
-                f"than noise would (delta chi^2 < {res['significance']})")
+                f"than noise would (F test p-value above {res['alpha']})")
     return (f"no catalogued effect explains most of the remaining error ({eb:.2f}); the best, "
             f"{best['effect'] if best else '-'}, removes {100 * (best['explained'] if best else 0):.0f} %. "
             "The residual lies in: " + "; ".join(f"{u['test']} {u['observable']} ({u['stage']}, {u['direction']})"
@@ -279,14 +281,15 @@ def markdown(sess, res, rep):
             ident = ", ".join(f"{k}: {'yes' if v else 'no'}" for k, v in (r.get("identifiable") or {}).items())
             rows.append([r["effect"], f"{r['explained']:.2f}", f"{r['error']:.3g}",
                          ", ".join(f"{k} = {fmt(v)}" for k, v in r["parameters"].items()),
-                         ident or "-", "**yes**" if r["blamed"] else "no",
+                         ident or "-", (f"{r['f_test']['p_value']:.2g}" if r.get("f_test") else "-"),
+                         "**yes**" if r["blamed"] else "no",
                          r.get("failed", "")[:80].replace("\n", " ") if r.get("failed") else ""])
         L.append(_table(rows, ["effect", "explained", "error with it", "fitted parameters", "identifiable",
-                               "blamed", "note"]))
+                               "F-test p", "blamed", "note"]))
         L.append(f"\nexplained = 1 - (E_effect / E_base)^2; blamed when explained >= {res['min_explained']} "
-                 f"and the fit improves chi^2 = n_eff E^2 by at least {res['significance']} (n_eff = "
-                 f"{sess.obj.n_eff:.1f} effective entries): the effect removes most of the error and more than "
-                 "noise would. Identifiable here is the linearised estimate of the fit (relative std < 10 %); "
+                 f"and the fit's drop of chi^2 = n_eff E^2 (n_eff = {sess.obj.n_eff:.1f} effective entries) is "
+                 f"significant, F-test p-value <= {res['alpha']} (the noise level estimated from the fit's own "
+                 "residual): the effect removes most of the error and more than noise would. Identifiable here is the linearised estimate of the fit (relative std < 10 %); "
                  "`cleave calibrate` checks it with runs at +-20 %.\n")
         L.append("![ranking](ranking.png)\n")
         L.append("### Evidence: what each fitted effect fixes\n")

@@ -10,7 +10,7 @@ import numpy as np
 
 from . import effects as fx
 from . import extract
-from .objective import Evaluator, Objective
+from .objective import Evaluator, Objective, f_test
 from .optimize import LM, Space, broyden, fd_column, jacobian, levenberg_marquardt, run_lms, uncertainty, valid
 from .runner import Runner, state
 from .study import Study
@@ -258,7 +258,8 @@ def diagnose(sess):
     refine_iter = int(cfg.get("fit_iter", 8))
     keep_after = int(cfg.get("keep_after", 2))   # from this iteration on, stalled fits are stopped
     min_explained = float(cfg.get("min_explained", 0.5))
-    significance = float(cfg.get("min_delta_chi2", 9.0))
+    significance = float(cfg.get("min_delta_chi2", 9.0))   # used only when no degree of freedom is left
+    alpha = float(cfg.get("significance", 0.003))            # p-value of the F test (about 3 sigma)
     probe_u = probe_fractions(cfg)
     sess.runner.phase = "base model"
     start = sess.evaluate(sess.start_state(), "base model")
@@ -345,9 +346,28 @@ def diagnose(sess):
                                                                 "at_bound": u["at_bound"]} for u in e["uncertainty"]}
         if e["method"] == "failed":
             item["failed"] = e["error_text"]
-        dchi2 = sess.obj.n_eff * (Eb ** 2 - float(e["best"]["error"]) ** 2)
+        n_eff = sess.obj.n_eff
+        chi2_b, chi2_e = n_eff * Eb ** 2, n_eff * float(e["best"]["error"]) ** 2
+        dchi2 = chi2_b - chi2_e
         item["delta_chi2"] = round(dchi2, 2)
-        item["blamed"] = bool(e["explained"] >= min_explained and dchi2 >= significance)
+        # significance: the extra-sum-of-squares F test of the effect's fit against the base calibration,
+        # with the noise level estimated from the fit's own residual (see objective.f_test); with no degree
+        # of freedom left, the chi^2 drop in the stated uncertainties
+        if e["method"] == "local fit":
+            k = len(e["space"].coords)
+            p = sum(1 for c in e["space"].coords if c.kind == "effect")
+            nu = n_eff - k
+        else:
+            p, nu = 0, 0
+        F, pval = f_test(chi2_b, chi2_e, p, nu)
+        if nu >= 1 and p >= 1:
+            item["f_test"] = {"F": round(F, 3) if math.isfinite(F) else None, "dof": [p, round(nu, 1)],
+                              "p_value": float(f"{pval:.3g}")}
+            significant = pval <= alpha
+        else:
+            significant = dchi2 >= significance
+        item["significant"] = bool(significant)
+        item["blamed"] = bool(e["explained"] >= min_explained and significant)
         ranking.append(item)
     blamed = [x["effect"] for x in ranking if x["blamed"]]
     # --- can the leaders be told apart?
@@ -367,7 +387,7 @@ def diagnose(sess):
     unexplained = _residual_summary(sess.obj, left_rec["r"])
     return {"command": "diagnose", "start": start, "base": base, "final": base, "ranking": ranking,
             "blamed": blamed, "ambiguous": ambiguous, "skipped": skipped, "unexplained": unexplained,
-            "entries": entries, "significance": significance, "min_explained": min_explained,
+            "entries": entries, "significance": significance, "alpha": alpha, "min_explained": min_explained,
             "base_fit": fr, "leader_record": left_rec}
 
 
