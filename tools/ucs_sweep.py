@@ -35,9 +35,20 @@ PAPER = {"0": 46.54, "15": 52.89, "30": 52.63, "45": 56.81, "60": 65.80, "75": 7
 LAB = {"0": 80.43 * (1 - 0.533), "90": 80.43 * (1 - 0.056), "intact": 80.43}
 
 
-def run_one(cleave, deck, angle, res, seed, out, extra):
+def finished(d):
+    """True when d holds the log of a completed run (the deck's final print)."""
+    try:
+        with open(os.path.join(d, "log.cleave")) as f:
+            return "peak_stress_MPa" in f.read()
+    except OSError:
+        return False
+
+
+def run_one(cleave, deck, angle, res, seed, out, extra, reuse=False):
     d = os.path.join(out, f"a{angle}")
     os.makedirs(d, exist_ok=True)
+    if reuse and finished(d):
+        return angle, d, 0.0
     cmd = [cleave, "-in", deck, "-var", "alpha", angle, "-var", "res", res, "-var", "seed", str(seed),
            "-log", "log.cleave", "-screen", "none"] + extra
     t0 = time.time()
@@ -72,12 +83,14 @@ def markdown(rows):
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    ap.add_argument("--res", default="quick", choices=["quick", "full"])
+    ap.add_argument("--res", default="quick", choices=["quick", "medium", "full"])
     ap.add_argument("--seed", type=int, default=7)
     ap.add_argument("-j", type=int, default=2)
     ap.add_argument("-o", default="sweep")
     ap.add_argument("--cleave", default=os.environ.get("CLEAVE_BINARY", os.path.join(ROOT, "build", "cleave")))
     ap.add_argument("--angles", default=",".join(ANGLES))
+    ap.add_argument("--reuse", action="store_true",
+                    help="keep the finished runs already in OUT (a long sweep resumed, or tabulated again)")
     ap.add_argument("--plots", action="store_true")
     ap.add_argument("--var", nargs=2, action="append", default=[], metavar=("NAME", "VALUE"),
                     help="extra -var for every run (e.g. a parameter override)")
@@ -90,7 +103,7 @@ def main():
     t0 = time.time()
     dirs = {}
     with cf.ThreadPoolExecutor(max_workers=a.j) as ex:
-        futs = [ex.submit(run_one, a.cleave, deck, ang, a.res, a.seed, out, extra) for ang in angles]
+        futs = [ex.submit(run_one, a.cleave, deck, ang, a.res, a.seed, out, extra, a.reuse) for ang in angles]
         for n, f in enumerate(cf.as_completed(futs), 1):
             ang, d, dt = f.result()
             dirs[ang] = d
