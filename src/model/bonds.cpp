@@ -1,5 +1,8 @@
 #include "model/bonds.hpp"
 
+#include <algorithm>
+#include <numeric>
+
 #include "particles/particles.hpp"
 
 namespace cleave {
@@ -88,6 +91,29 @@ void BondStore::refresh_indices(const Particles& p) {
   }
   tag_a.resize(out); tag_b.resize(out); ia.resize(out); ib.resize(out); broken.resize(out);
   state.resize(out * nstate);
+}
+
+void BondStore::sort_by_particles() {
+  const size_t nb = size();
+  if (nb < 2) return;
+  std::vector<int> ord(nb);
+  std::iota(ord.begin(), ord.end(), 0);
+  auto key = [&](int k) {
+    const int a = std::min(ia[k], ib[k]), b = std::max(ia[k], ib[k]);
+    return (static_cast<uint64_t>(static_cast<uint32_t>(a)) << 32) | static_cast<uint32_t>(b);
+  };
+  std::stable_sort(ord.begin(), ord.end(), [&](int x, int y) { return key(x) < key(y); });
+  bool identity = true;
+  for (size_t k = 0; k < nb && identity; ++k) identity = ord[k] == static_cast<int>(k);
+  if (identity) return;
+  auto apply = [&](auto& v, size_t w) {
+    auto old = v;
+    for (size_t k = 0; k < nb; ++k)
+      for (size_t c = 0; c < w; ++c) v[k * w + c] = old[static_cast<size_t>(ord[k]) * w + c];
+  };
+  apply(tag_a, 1); apply(tag_b, 1); apply(ia, 1); apply(ib, 1); apply(broken, 1);
+  apply(state, static_cast<size_t>(nstate));
+  ++version;
 }
 
 void BondStore::clear() { *this = BondStore{}; }

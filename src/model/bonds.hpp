@@ -62,6 +62,10 @@ struct BondStore {
   void reserve(size_t n);  // room for n bonds in all (before a batch of add())
   // After sort/deletion: recompute ia/ib; bonds to deleted particles are dropped.
   void refresh_indices(const Particles& p);
+  // Bonds in the memory order of their particles (the lower index, then the other), so that the
+  // bond loop walks the particle arrays forward; called after each spatial sort. Stable: the order
+  // follows from the particle order alone, so runs stay reproducible.
+  void sort_by_particles();
   void clear();
 };
 

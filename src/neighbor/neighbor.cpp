@@ -186,6 +186,7 @@ void NeighborList::spatial_sort(Simulation& sim, double cell) {
   if (identity) return;
   p.permute(order);
   sim.bonds.refresh_indices(p);
+  sim.bonds.sort_by_particles();
 }
 
 void NeighborList::build(Simulation& sim) {
