@@ -26,7 +26,8 @@ test: setup
 test-release:
 	cd build && ctest --output-on-failure -j $(JOBS) -LE study
 
-# The comparison workflow's hidden-effect tests (issue 5); long, and not yet part of `make test`.
+# The comparison workflow's tests (issue 5) with all eight hidden-effect scenarios; long (about 20 minutes on
+# 2 cores). `make test` runs their fast subset (ctest deck_test_study_fast).
 test-study: build
 	cd build && ctest --output-on-failure -L study
 

@@ -24,13 +24,19 @@ foreach(t ${CLEAVE_DECK_TESTS})
   set_tests_properties(deck_${n} PROPERTIES TIMEOUT 1500 WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
   # Whole-specimen runs are too slow under the sanitizers; `make test-sanitize` skips label `slow`.
   if(n STREQUAL "test_study")
-    # The hidden-effect tests of the comparison workflow: `make test-study` (not yet in `make test`,
-    # see README "Status").
+    # Every test of the comparison workflow, all eight hidden-effect scenarios: `make test-study` (label
+    # study, about 20 minutes on 2 cores); its fast subset is deck_test_study_fast below.
     set_tests_properties(deck_${n} PROPERTIES LABELS "slow;study")
   elseif(n MATCHES "test_(examples|bonded_specimen|tools|formats|threads)")
     set_tests_properties(deck_${n} PROPERTIES LABELS slow)
   endif()
 endforeach()
+# The fast subset of the study tests in the normal `make test`: the checks, `cleave compare` end to end and two
+# hidden-effect scenarios (strength_heterogeneity found and recovered, nothing blamed when nothing is hidden).
+add_test(NAME deck_test_study_fast COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/decks/test_study.py
+  $<TARGET_FILE:cleave> --fast -j 2)
+set_tests_properties(deck_test_study_fast PROPERTIES TIMEOUT 1200 LABELS slow
+  WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 
 # Fuzz corpus replay: the libFuzzer harnesses of tests/fuzz built as plain programs (-DCLEAVE_FUZZ_REPLAY
 # with a small main) that run every input of their committed corpus once. A crash, a sanitizer report

@@ -161,6 +161,20 @@ def manifest_and_error_definition():
 
 
 @test
+def significance_test_known_values():
+    """objective.f_test against tabulated F and chi^2 critical values (no scipy)."""
+    for F, p, nu, pv in ((4.225, 1, 26, 0.05), (7.721, 1, 26, 0.01), (4.103, 2, 10, 0.05)):
+        _F, got, s2 = objective.f_test(1.0 + p * F * 1.0 / nu, 1.0, p, nu)   # s^2 = 1/nu < 1: F test
+        close(_F, F, 1e-9, "F")
+        close(got, pv, 2e-3, f"p-value of F({p},{nu}) = {F}")
+    # residual variance above 1: the stated uncertainties are the noise, chi^2(1) / 1
+    _F, got, s2 = objective.f_test(100.0 + 9.0, 100.0, 1, 10)
+    assert s2 == 1.0 and abs(_F - 9.0) < 1e-12
+    close(got, math.erfc(math.sqrt(9.0 / 2)), 1e-4, "chi^2(1) p-value of 9")
+    assert objective.f_test(5.0, 6.0, 1, 10)[:2] == (0.0, 1.0), "a fit that is worse: F = 0, p = 1"
+
+
+@test
 def extraction_is_the_same_for_measured_and_simulated():
     e = np.linspace(0, 0.002, 300)
     s = np.where(e < 0.0015, 25e9 * e, 25e9 * 0.0015 * (1 - (e - 0.0015) / 0.001))
@@ -346,7 +360,8 @@ def hidden_not_in_catalogue_is_not_credited():
 # the subset of the normal `make test`: every check that runs no diagnosis, and two hidden-effect scenarios (one
 # hidden effect that diagnose must find and calibrate must recover, and none, where nothing may be blamed)
 FAST = {"catalogue_has_every_effect_with_docs", "hooks_join_and_conflict", "units_and_normalised_coordinates",
-        "manifest_and_error_definition", "extraction_is_the_same_for_measured_and_simulated",
+        "manifest_and_error_definition", "significance_test_known_values",
+        "extraction_is_the_same_for_measured_and_simulated",
         "templates_run_with_and_without_hooks", "user_effect_from_yaml_only", "compare_end_to_end",
         "separating_test_specs", "hidden_strength_heterogeneity", "hidden_none_blames_nothing"}
 

@@ -204,14 +204,22 @@ def betainc(a, b, x):
 
 
 def f_test(chi2_base, chi2_effect, p, nu):
-    """F = ((chi2_base - chi2_effect) / p) / (chi2_effect / nu) and its p-value P(F(p, nu) > F): does a fit
-    with p more parameters (nu degrees of freedom left) lower chi^2 by more than the noise of its own residual
-    would? The residual variance is estimated from the fit, so the test holds whether the stated
-    uncertainties are right, too wide (synthetic data with 2 % noise against 3-5 % floors) or too narrow."""
+    """Does a fit with p more parameters (nu degrees of freedom left) lower chi^2 by more than noise would?
+    Returns (F, p_value, noise) with F = (delta chi^2 / p) / s^2 and s^2 the noise variance in units of the
+    stated uncertainties: s^2 = chi2_effect / nu, the residual variance of the fit, when that is below 1
+    (the stated uncertainties are too wide, e.g. the floors of small DEM specimens against measurements
+    with less noise: the extra-sum-of-squares F test, p-value from F(p, nu)); else s^2 = 1 (the stated
+    uncertainties are taken as the noise and the misfit left as the model's: the chi^2 test, p-value from
+    chi^2(p) / p). The noise is never assumed larger than the stated uncertainties."""
     if p <= 0 or nu <= 0:
-        return math.nan, math.nan
+        return math.nan, math.nan, math.nan
     d = max(chi2_base - chi2_effect, 0.0)
-    if chi2_effect <= 0.0:
-        return (math.inf, 0.0) if d > 0 else (0.0, 1.0)
-    F = (d / p) / (chi2_effect / nu)
-    return F, betainc(0.5 * nu, 0.5 * p, nu / (nu + p * F))
+    s2 = chi2_effect / nu
+    if s2 < 1.0:
+        if s2 <= 0.0:
+            return (math.inf, 0.0, 0.0) if d > 0 else (0.0, 1.0, 0.0)
+        F = (d / p) / s2
+        return F, betainc(0.5 * nu, 0.5 * p, nu / (nu + p * F)), s2
+    F = d / p
+    big = 1e7   # F(p, infinity) = chi^2(p) / p
+    return F, betainc(0.5 * big, 0.5 * p, big / (big + p * F)), 1.0

@@ -156,11 +156,12 @@ def write(sess, res, outdir):
         rep["indistinguishable"] = _clean(res["ambiguous"])
         rep["not_testable"] = res["skipped"]
         rep["unexplained"] = _clean(res["unexplained"])
-        rep["criteria"] = {"blamed_if": f"explained >= {res['min_explained']} and significant: the F test of the "
-                                        f"effect's fit against the base calibration, F = (delta chi^2 / p) / "
-                                        f"(chi^2_effect / nu), chi^2 = n_eff E^2 (n_eff = {sess.obj.n_eff:.1f}), "
-                                        f"p effect parameters, nu = n_eff - all fitted parameters, has a p-value "
-                                        f"<= {res['alpha']} (delta chi^2 >= {res['significance']} when nu < 1)",
+        rep["criteria"] = {"blamed_if": f"explained >= {res['min_explained']} and significant: the effect's fit "
+                                        f"against the base calibration, F = (delta chi^2 / p) / s^2, chi^2 = n_eff "
+                                        f"E^2 (n_eff = {sess.obj.n_eff:.1f}), p effect parameters, s^2 = min(1, "
+                                        f"chi^2_effect / nu) the noise variance (nu = n_eff - all fitted "
+                                        f"parameters), has a p-value <= {res['alpha']} (F(p, nu) when s^2 < 1, "
+                                        f"chi^2(p) / p otherwise; delta chi^2 >= {res['significance']} when nu < 1)",
                            "explained": "1 - (E_effect / E_base_calibrated)^2, E_effect the error of the "
                                         "local fit of the effect's parameters with the base ones",
                            "identifiable": "relative standard deviation of the fitted parameter below 10 % "
@@ -211,7 +212,7 @@ def verdict(res):
     best = res["ranking"][0] if res["ranking"] else None
     if best is None or not best.get("significant", False):
         return (f"nothing to blame: after the base calibration (error {eb:.2f}) no effect improves the fit by more "
-                f"than noise would (F test p-value above {res['alpha']})")
+                f"than noise would (p-value above {res['alpha']})")
     return (f"no catalogued effect explains most of the remaining error ({eb:.2f}); the best, "
             f"{best['effect'] if best else '-'}, removes {100 * (best['explained'] if best else 0):.0f} %. "
             "The residual lies in: " + "; ".join(f"{u['test']} {u['observable']} ({u['stage']}, {u['direction']})"
@@ -285,11 +286,12 @@ def markdown(sess, res, rep):
                          "**yes**" if r["blamed"] else "no",
                          r.get("failed", "")[:80].replace("\n", " ") if r.get("failed") else ""])
         L.append(_table(rows, ["effect", "explained", "error with it", "fitted parameters", "identifiable",
-                               "F-test p", "blamed", "note"]))
+                               "p-value", "blamed", "note"]))
         L.append(f"\nexplained = 1 - (E_effect / E_base)^2; blamed when explained >= {res['min_explained']} "
                  f"and the fit's drop of chi^2 = n_eff E^2 (n_eff = {sess.obj.n_eff:.1f} effective entries) is "
-                 f"significant, F-test p-value <= {res['alpha']} (the noise level estimated from the fit's own "
-                 "residual): the effect removes most of the error and more than noise would. Identifiable here is the linearised estimate of the fit (relative std < 10 %); "
+                 f"significant, p-value <= {res['alpha']} (the noise level estimated from the fit's own residual "
+                 "when that is below the stated uncertainties, an F test; else the stated ones, a chi^2 test): the "
+                 "effect removes most of the error and more than noise would. Identifiable here is the linearised estimate of the fit (relative std < 10 %); "
                  "`cleave calibrate` checks it with runs at +-20 %.\n")
         L.append("![ranking](ranking.png)\n")
         L.append("### Evidence: what each fitted effect fixes\n")

@@ -350,19 +350,19 @@ def diagnose(sess):
         chi2_b, chi2_e = n_eff * Eb ** 2, n_eff * float(e["best"]["error"]) ** 2
         dchi2 = chi2_b - chi2_e
         item["delta_chi2"] = round(dchi2, 2)
-        # significance: the extra-sum-of-squares F test of the effect's fit against the base calibration,
-        # with the noise level estimated from the fit's own residual (see objective.f_test); with no degree
-        # of freedom left, the chi^2 drop in the stated uncertainties
+        # significance: the effect's fit against the base calibration, the noise level estimated from the
+        # fit's own residual when that is below the stated uncertainties (F test), else the stated ones (chi^2
+        # test; objective.f_test); with no degree of freedom left, the chi^2 drop in the stated uncertainties
         if e["method"] == "local fit":
             k = len(e["space"].coords)
             p = sum(1 for c in e["space"].coords if c.kind == "effect")
             nu = n_eff - k
         else:
             p, nu = 0, 0
-        F, pval = f_test(chi2_b, chi2_e, p, nu)
+        F, pval, noise = f_test(chi2_b, chi2_e, p, nu)
         if nu >= 1 and p >= 1:
             item["f_test"] = {"F": round(F, 3) if math.isfinite(F) else None, "dof": [p, round(nu, 1)],
-                              "p_value": float(f"{pval:.3g}")}
+                              "p_value": float(f"{pval:.3g}"), "noise_variance": round(noise, 4)}
             significant = pval <= alpha
         else:
             significant = dchi2 >= significance
