@@ -36,14 +36,18 @@ def main():
 
     with tempfile.TemporaryDirectory() as tmp:
         r = subprocess.run(["/usr/bin/python3", os.path.join(ROOT, "tools", "ucs_sweep.py"), "--res", "quick",
-                            "--angles", "0,intact", "-j", "2", "-o", tmp, "--cleave", cleave],
+                            "--angles", "0,90,intact", "-j", "2", "-o", tmp, "--cleave", cleave],
                            capture_output=True, text=True, timeout=1500)
         check("sweep tool runs", r.returncode == 0, r.stderr[-2000:])
         if r.returncode == 0:
             with open(os.path.join(tmp, "results.csv")) as f:
                 rows = list(csv.DictReader(f))
             check("results.csv columns", rows and list(rows[0].keys()) == COLUMNS, str(rows[:1]))
-            check("results.csv rows", [x["dip_angle_deg"] for x in rows] == ["0", "intact"], str(rows))
+            check("results.csv rows", [x["dip_angle_deg"] for x in rows] == ["0", "90", "intact"], str(rows))
+            if len(rows) == 3:
+                pk = {x["dip_angle_deg"]: float(x["peak_strength_MPa"]) for x in rows}
+                check("peak strength rises from 0 to 90 degrees", pk["0"] < pk["90"], str(pk))
+                check("the intact specimen is stronger than the 0-degree one", pk["intact"] > pk["0"], str(pk))
             for row in rows:
                 a = row["dip_angle_deg"]
                 check(f"{a}: tensile cracks outnumber shear", int(row["n_tensile"]) > int(row["n_shear"]), str(row))
