@@ -5,6 +5,7 @@ JOBS ?= $(shell nproc 2>/dev/null || echo 2)
 CMAKE_FLAGS ?=
 PY := /usr/bin/python3
 
+FUZZ_SECONDS ?= 60
 .PHONY: all setup build test test-release test-sanitize test-study demo bench fuzz docs clean
 
 all: build
@@ -52,7 +53,7 @@ bench: setup
 fuzz: setup
 	CXX=clang++ cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCLEAVE_FUZZ=ON -DCLEAVE_TESTS=OFF -DCLEAVE_OPENMP=OFF
 	cmake --build build-fuzz -j $(JOBS)
-	bash tests/fuzz/run.sh build-fuzz 60
+	bash tests/fuzz/run.sh build-fuzz $(FUZZ_SECONDS)
 
 clean:
 	rm -rf build build-asan build-bench build-fuzz

@@ -4,6 +4,7 @@
 set -euo pipefail
 pkgs=(cmake make g++ pkg-config libeigen3-dev libfmt-dev libspdlog-dev libyaml-cpp-dev libhdf5-dev
       libgtest-dev libgmock-dev libbenchmark-dev
+      clang libclang-rt-14-dev                                   # libFuzzer (make fuzz, CI's short run)
       python3 python3-numpy python3-matplotlib python3-yaml python3-h5py
       python3-ase python3-mdanalysis python3-vtk9 python3-lammps lammps)  # readers of tests/decks/test_formats.py
 missing=()
