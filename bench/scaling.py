@@ -52,7 +52,7 @@ region spec block {-h:.6g} {h:.6g} {-h:.6g} {h:.6g} {zlo if dim == 2 else f'{-h:
 create_particles 1 lattice {lat} {spacing:.6g} region spec radius {0.5005 * s:.6g} density 2500
 contact_style linear kn 1e6 ks 5e5 friction 0.4
 {bonds}{vel}fix nve all nve/sphere damp/local 0.3
-timestep 1e-6
+timestep auto 0.5
 thermo {steps}
 thermo_style custom step atoms ncontact nbond
 thermo_modify progress no
