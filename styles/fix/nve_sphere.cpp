@@ -26,6 +26,10 @@ namespace {
 // Branch-free sign (velocity signs are random, so a branch here mispredicts half the time).
 inline double sgn(double v) { return static_cast<double>((v > 0) - (v < 0)); }
 
+// One component of the damping force: local (PFC) -alpha |F| sign(v) plus viscous -c v (c = gamma m
+// or gamma I), from the force component F and the velocity component v.
+inline double damp(double alpha, double c, double F, double v) { return -alpha * std::abs(F) * sgn(v) - c * v; }
+
 class FixNVESphere : public Fix {
  public:
   static constexpr const char* doc =
@@ -165,14 +169,12 @@ class FixNVESphere : public Fix {
         if (fd) {  // new damping forces from these forces and the half-step velocities, then their work
           double* g = fd + 6 * i;
           const double gm = gamma * A.mass[i], gi = gamma * A.inertia[i];
-          const double g0 = -alpha * std::abs(fx) * sgn(vx) - gm * vx;
-          const double g1 = -alpha * std::abs(fy) * sgn(vy) - gm * vy;
-          const double g5 = -alpha * std::abs(tz) * sgn(wz) - gi * wz;
+          const double g0 = damp(alpha, gm, fx, vx), g1 = damp(alpha, gm, fy, vy), g5 = damp(alpha, gi, tz, wz);
           double g2 = 0, g3 = 0, g4 = 0;
           if constexpr (!D2) {
-            g2 = -alpha * std::abs(fz) * sgn(vz) - gm * vz;
-            g3 = -alpha * std::abs(tx) * sgn(wx) - gi * wx;
-            g4 = -alpha * std::abs(ty) * sgn(wy) - gi * wy;
+            g2 = damp(alpha, gm, fz, vz);
+            g3 = damp(alpha, gi, tx, wx);
+            g4 = damp(alpha, gi, ty, wy);
           }
           g[0] = g0; g[1] = g1; g[2] = g2; g[3] = g3; g[4] = g4; g[5] = g5;
           double w = g0 * vx + g1 * vy + g5 * wz;
@@ -202,15 +204,15 @@ class FixNVESphere : public Fix {
   // Fd of particle i from its current force and velocity (the half-step velocity inside a step).
   void damping_force(const Particles& p, size_t i, bool d2, double* g) const {
     const double gm = gamma_ * p.mass[i], gi = gamma_ * p.inertia[i];
-    g[0] = -alpha_ * std::abs(p.fx[i]) * sgn(p.vx[i]) - gm * p.vx[i];
-    g[1] = -alpha_ * std::abs(p.fy[i]) * sgn(p.vy[i]) - gm * p.vy[i];
-    g[5] = -alpha_ * std::abs(p.tz[i]) * sgn(p.wz[i]) - gi * p.wz[i];
+    g[0] = damp(alpha_, gm, p.fx[i], p.vx[i]);
+    g[1] = damp(alpha_, gm, p.fy[i], p.vy[i]);
+    g[5] = damp(alpha_, gi, p.tz[i], p.wz[i]);
     if (d2) {
       g[2] = g[3] = g[4] = 0;
     } else {
-      g[2] = -alpha_ * std::abs(p.fz[i]) * sgn(p.vz[i]) - gm * p.vz[i];
-      g[3] = -alpha_ * std::abs(p.tx[i]) * sgn(p.wx[i]) - gi * p.wx[i];
-      g[4] = -alpha_ * std::abs(p.ty[i]) * sgn(p.wy[i]) - gi * p.wy[i];
+      g[2] = damp(alpha_, gm, p.fz[i], p.vz[i]);
+      g[3] = damp(alpha_, gi, p.tx[i], p.wx[i]);
+      g[4] = damp(alpha_, gi, p.ty[i], p.wy[i]);
     }
   }
 
