@@ -32,32 +32,58 @@ void BondStore::gather_forces(Particles& p, int dim) {
   const double* fb = fbuf.data();
   const int* pf = pfirst_.data();
   const int* pl = plist_.data();
+  double *FX = p.fx.data(), *FY = p.fy.data(), *FZ = p.fz.data();
+  double *TX = p.tx.data(), *TY = p.ty.data(), *TZ = p.tz.data();
+  // Each particle's terms in bond order, added to its force as they come: the order of
+  // scatter_forces() over all bonds, so one thread may scatter instead (same bits).
   if (dim == 2) {
 #pragma omp parallel for schedule(static)
     for (long i = 0; i < static_cast<long>(n); ++i) {
-      double fx = 0, fy = 0, tz = 0;
+      double fx = FX[i], fy = FY[i], tz = TZ[i];
       for (int q = pf[i]; q < pf[i + 1]; ++q) {
         const int e = pl[q];
         const double* f = fb + static_cast<size_t>(e >> 1) * 4;
-        const int side = e & 1;                 // 1: i is b (receives +F), 0: i is a (-F)
-        const double sgn = side ? 1.0 : -1.0;
-        fx += sgn * f[0]; fy += sgn * f[1]; tz += f[2 + side];
+        if (e & 1) { fx += f[0]; fy += f[1]; tz += f[3]; }   // i is b: +F
+        else { fx -= f[0]; fy -= f[1]; tz += f[2]; }          // i is a: -F
       }
-      p.fx[i] += fx; p.fy[i] += fy; p.tz[i] += tz;
+      FX[i] = fx; FY[i] = fy; TZ[i] = tz;
     }
   } else {
 #pragma omp parallel for schedule(static)
     for (long i = 0; i < static_cast<long>(n); ++i) {
-      double f3[3] = {0, 0, 0}, t3[3] = {0, 0, 0};
+      double a[6] = {FX[i], FY[i], FZ[i], TX[i], TY[i], TZ[i]};
       for (int q = pf[i]; q < pf[i + 1]; ++q) {
         const int e = pl[q];
         const double* f = fb + static_cast<size_t>(e >> 1) * st;
-        const double sgn = (e & 1) ? 1.0 : -1.0;
-        const double* t = f + ((e & 1) ? 6 : 3);
-        for (int c = 0; c < 3; ++c) { f3[c] += sgn * f[c]; t3[c] += t[c]; }
+        if (e & 1) {
+          for (int c = 0; c < 3; ++c) { a[c] += f[c]; a[3 + c] += f[6 + c]; }
+        } else {
+          for (int c = 0; c < 3; ++c) { a[c] -= f[c]; a[3 + c] += f[3 + c]; }
+        }
       }
-      p.fx[i] += f3[0]; p.fy[i] += f3[1]; p.fz[i] += f3[2];
-      p.tx[i] += t3[0]; p.ty[i] += t3[1]; p.tz[i] += t3[2];
+      FX[i] = a[0]; FY[i] = a[1]; FZ[i] = a[2]; TX[i] = a[3]; TY[i] = a[4]; TZ[i] = a[5];
+    }
+  }
+}
+
+void BondStore::scatter_forces(Particles& p, int dim, size_t lo, size_t hi) const {
+  const double* fb = fbuf.data();
+  const int *A = ia.data(), *Bv = ib.data();
+  double *FX = p.fx.data(), *FY = p.fy.data(), *FZ = p.fz.data();
+  double *TX = p.tx.data(), *TY = p.ty.data(), *TZ = p.tz.data();
+  if (dim == 2) {
+    for (size_t k = lo; k < hi; ++k) {
+      const double* f = fb + k * 4;
+      const int a = A[k], b = Bv[k];
+      FX[a] -= f[0]; FY[a] -= f[1]; TZ[a] += f[2];
+      FX[b] += f[0]; FY[b] += f[1]; TZ[b] += f[3];
+    }
+  } else {
+    for (size_t k = lo; k < hi; ++k) {
+      const double* f = fb + k * 9;
+      const int a = A[k], b = Bv[k];
+      FX[a] -= f[0]; FY[a] -= f[1]; FZ[a] -= f[2]; TX[a] += f[3]; TY[a] += f[4]; TZ[a] += f[5];
+      FX[b] += f[0]; FY[b] += f[1]; FZ[b] += f[2]; TX[b] += f[6]; TY[b] += f[7]; TZ[b] += f[8];
     }
   }
 }

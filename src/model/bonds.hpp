@@ -44,14 +44,17 @@ struct BondStore {
  public:
 
   // Deterministic parallel force accumulation: a style writes each bond's force and torques into
-  // `fbuf` (stride fstride(dim)), then gather_forces() sums them per particle over its bonds in bond
-  // order, so the result is the same bits for any number of threads.
+  // `fbuf` (stride fstride(dim)). The reference order is bond order: each bond's terms added to
+  // its two particles' forces as they come. On one thread a style calls scatter_forces() on each
+  // block of bonds once it is computed (in order); on more, gather_forces() afterwards adds, per
+  // particle and in parallel, its bonds' terms in bond order. The same bits for any thread count.
   //   2D: [Fx, Fy on b; Tz on a; Tz on b]   3D: [F on b (3); T on a (3); T on b (3)]
   static constexpr int fstride(int dim) { return dim == 2 ? 4 : 9; }
   std::vector<double> fbuf;
   std::vector<char> fail;              // per bond: failure mode found by the kernel (0 none)
   void prepare_buffers(int dim);       // sizes fbuf/fail, refreshes the per-particle bond lists
   void gather_forces(Particles& p, int dim);
+  void scatter_forces(Particles& p, int dim, size_t lo, size_t hi) const;  // bonds [lo, hi)
   uint64_t version = 0;                // changes whenever bonds or their indices change
 
   size_t size() const { return tag_a.size(); }

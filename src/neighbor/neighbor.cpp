@@ -70,67 +70,92 @@ void NeighborList::gather_forces(Particles& p, int dim) {
   if (fbuf.size() < np * fstride(dim)) return;  // no contact loop has run on this list
   const double* fb = fbuf.data();
   const char* tc = touch.data();
-  // Few contacts among many listed pairs (a bonded specimen before it fails): one pass over the
-  // touching pairs in pair order is much cheaper than visiting every pair twice. Which way is taken
-  // depends on the contacts only, never on the thread count, so the bits are the same for any.
+  // Few contacts among many listed pairs (a bonded specimen before it fails): replaying the serial
+  // scatter over the touching pairs is much cheaper than visiting every pair twice. Both ways give
+  // the same bits (the serial scatter's order, see neighbor.hpp).
   size_t ntouch = 0;
   for (size_t q = 0; q < np; ++q) ntouch += tc[q] != 0;
-  if (ntouch * 16 < np) {
-    const int* nb = nbr.data();
-    for (size_t i = 0; i < n; ++i)
-      for (int q = first[i]; q < first[i + 1]; ++q) {
-        if (!tc[q]) continue;
-        const int j = nb[q];
-        const double* f = fb + static_cast<size_t>(q) * fstride(dim);
-        if (dim == 2) {
-          p.fx[i] -= f[0]; p.fy[i] -= f[1]; p.tz[i] += f[2];
-          p.fx[j] += f[0]; p.fy[j] += f[1]; p.tz[j] += f[3];
-        } else {
-          p.fx[i] -= f[0]; p.fy[i] -= f[1]; p.fz[i] -= f[2];
-          p.tx[i] += f[3]; p.ty[i] += f[4]; p.tz[i] += f[5];
-          p.fx[j] += f[0]; p.fy[j] += f[1]; p.fz[j] += f[2];
-          p.tx[j] += f[6]; p.ty[j] += f[7]; p.tz[j] += f[8];
-        }
-      }
-    return;
-  }
-  const int *fi = first.data(), *tf = tfirst_.data(), *tp = tpair_.data();
+  const int *fi = first.data(), *nb = nbr.data();
   double *FX = p.fx.data(), *FY = p.fy.data(), *FZ = p.fz.data();
   double *TX = p.tx.data(), *TY = p.ty.data(), *TZ = p.tz.data();
+  if (ntouch * 16 < np) {
+    for (size_t i = 0; i < n; ++i) {
+      if (dim == 2) {
+        double sx = 0, sy = 0, st = 0;
+        for (int q = fi[i]; q < fi[i + 1]; ++q) {
+          if (!tc[q]) continue;
+          const int j = nb[q];
+          const double* f = fb + static_cast<size_t>(q) * 4;
+          sx -= f[0]; sy -= f[1]; st += f[2];
+          FX[j] += f[0]; FY[j] += f[1]; TZ[j] += f[3];
+        }
+        FX[i] += sx; FY[i] += sy; TZ[i] += st;
+      } else {
+        double s[6] = {0, 0, 0, 0, 0, 0};
+        for (int q = fi[i]; q < fi[i + 1]; ++q) {
+          if (!tc[q]) continue;
+          const int j = nb[q];
+          const double* f = fb + static_cast<size_t>(q) * 9;
+          s[0] -= f[0]; s[1] -= f[1]; s[2] -= f[2]; s[3] += f[3]; s[4] += f[4]; s[5] += f[5];
+          FX[j] += f[0]; FY[j] += f[1]; FZ[j] += f[2]; TX[j] += f[6]; TY[j] += f[7]; TZ[j] += f[8];
+        }
+        FX[i] += s[0]; FY[i] += s[1]; FZ[i] += s[2]; TX[i] += s[3]; TY[i] += s[4]; TZ[i] += s[5];
+      }
+    }
+    return;
+  }
+  // Per particle i: partner terms of rows before i (pair index < first[i]), then its own row's sum,
+  // then partner terms of later rows; the transposed index lists each particle's pairs in pair order.
+  const int *tf = tfirst_.data(), *tp = tpair_.data();
   if (dim == 2) {
 #pragma omp parallel for schedule(static)
     for (long i = 0; i < static_cast<long>(n); ++i) {
-      double fx = 0, fy = 0, tz = 0;
-      for (int q = fi[i]; q < fi[i + 1]; ++q) {
-        if (!tc[q]) continue;
-        const double* f = fb + static_cast<size_t>(q) * 4;
-        fx -= f[0]; fy -= f[1]; tz += f[2];
-      }
-      for (int k = tf[i]; k < tf[i + 1]; ++k) {
+      double ax = FX[i], ay = FY[i], at = TZ[i];
+      int k = tf[i];
+      const int k1 = tf[i + 1], own = fi[i];
+      for (; k < k1 && tp[k] < own; ++k) {
         const int q = tp[k];
         if (!tc[q]) continue;
         const double* f = fb + static_cast<size_t>(q) * 4;
-        fx += f[0]; fy += f[1]; tz += f[3];
+        ax += f[0]; ay += f[1]; at += f[3];
       }
-      FX[i] += fx; FY[i] += fy; TZ[i] += tz;
+      double sx = 0, sy = 0, st = 0;
+      for (int q = own; q < fi[i + 1]; ++q) {
+        if (!tc[q]) continue;
+        const double* f = fb + static_cast<size_t>(q) * 4;
+        sx -= f[0]; sy -= f[1]; st += f[2];
+      }
+      ax += sx; ay += sy; at += st;
+      for (; k < k1; ++k) {
+        const int q = tp[k];
+        if (!tc[q]) continue;
+        const double* f = fb + static_cast<size_t>(q) * 4;
+        ax += f[0]; ay += f[1]; at += f[3];
+      }
+      FX[i] = ax; FY[i] = ay; TZ[i] = at;
     }
   } else {
 #pragma omp parallel for schedule(static)
     for (long i = 0; i < static_cast<long>(n); ++i) {
-      double f3[3] = {0, 0, 0}, t3[3] = {0, 0, 0};
-      for (int q = fi[i]; q < fi[i + 1]; ++q) {
+      double a[6] = {FX[i], FY[i], FZ[i], TX[i], TY[i], TZ[i]};
+      int k = tf[i];
+      const int k1 = tf[i + 1], own = fi[i];
+      auto partner = [&](int q) {
+        const double* f = fb + static_cast<size_t>(q) * 9;
+        a[0] += f[0]; a[1] += f[1]; a[2] += f[2]; a[3] += f[6]; a[4] += f[7]; a[5] += f[8];
+      };
+      for (; k < k1 && tp[k] < own; ++k)
+        if (tc[tp[k]]) partner(tp[k]);
+      double s[6] = {0, 0, 0, 0, 0, 0};
+      for (int q = own; q < fi[i + 1]; ++q) {
         if (!tc[q]) continue;
         const double* f = fb + static_cast<size_t>(q) * 9;
-        for (int c = 0; c < 3; ++c) { f3[c] -= f[c]; t3[c] += f[3 + c]; }
+        s[0] -= f[0]; s[1] -= f[1]; s[2] -= f[2]; s[3] += f[3]; s[4] += f[4]; s[5] += f[5];
       }
-      for (int k = tf[i]; k < tf[i + 1]; ++k) {
-        const int q = tp[k];
-        if (!tc[q]) continue;
-        const double* f = fb + static_cast<size_t>(q) * 9;
-        for (int c = 0; c < 3; ++c) { f3[c] += f[c]; t3[c] += f[6 + c]; }
-      }
-      FX[i] += f3[0]; FY[i] += f3[1]; FZ[i] += f3[2];
-      TX[i] += t3[0]; TY[i] += t3[1]; TZ[i] += t3[2];
+      for (int c = 0; c < 6; ++c) a[c] += s[c];
+      for (; k < k1; ++k)
+        if (tc[tp[k]]) partner(tp[k]);
+      FX[i] = a[0]; FY[i] = a[1]; FZ[i] = a[2]; TX[i] = a[3]; TY[i] = a[4]; TZ[i] = a[5];
     }
   }
 }

@@ -25,11 +25,14 @@ class NeighborList {
 
   int64_t nbuilds = 0;
 
-  // Deterministic parallel contact forces: the pair loop runs over rows on all threads and writes
-  // each touching pair's force and torques into `fbuf` (stride BondStore::fstride: 2D [F on j (2);
-  // Tz on i; Tz on j], 3D [F on j (3); T on i (3); T on j (3)]); gather_forces() then sums, per
-  // particle, its own row and then the pairs where it is the partner (a transposed index), in pair
-  // order. The result is the same bits for any number of threads.
+  // Deterministic contact forces. The reference order is the serial scatter: rows in index order;
+  // row i sums its own pairs' forces into a local accumulator that starts at 0 and is added to
+  // particle i at the row's end, while each partner j receives its pair's force at once. On one
+  // thread the pair loop does exactly that. On more, it writes each touching pair's force and
+  // torques into `fbuf` (2D [F on j (2); Tz on i; Tz on j], 3D [F on j (3); T on i (3); T on j (3)])
+  // and gather_forces() replays, per particle and in parallel, the same additions in the same order
+  // (partner terms from earlier rows, its own row's sum, partner terms from later rows; a transposed
+  // index). The result is the same bits for any number of threads.
   static constexpr int fstride(int dim) { return dim == 2 ? 4 : 9; }
   std::vector<double> fbuf;
   std::vector<double> scratch;  // block sums of the pair loop (core/parallel.hpp)

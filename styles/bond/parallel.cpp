@@ -509,7 +509,9 @@ class BondParallel : public BondStyle {
 
   // Bonds are independent within a step: the loop runs on all threads in fixed blocks, writing
   // per-bond results; the stored energy and the failure count are summed in block order, failures
-  // are then handled and particle forces gathered in bond order (deterministic for any thread count).
+  // are then handled. Particle forces are added in bond order: on one thread each block is
+  // scattered while it is still in cache, on more they are gathered per particle afterwards
+  // (BondStore; the same bits either way and for any thread count).
   template <int D>
   void kernel(Simulation& sim, bool update) {
     auto& B = sim.bonds;
@@ -525,6 +527,8 @@ class BondParallel : public BondStyle {
     double* eb = ebuf_.data();
     double sums[2] = {0, 0};  // stored energy (when tallying), failures
     const bool simd2d = D == 2 && !sim.domain.periodic[0] && !sim.domain.periodic[1] && rate_c_ == 0;
+    const bool direct = par::max_threads() == 1;
+    Particles& parts = sim.particles;
     if (simd2d) {
       const auto& p = sim.particles;
       const Block2D blk{p.x.data(), p.y.data(), p.vx.data(), p.vy.data(), p.wz.data(), p.radius.data(),
@@ -535,6 +539,7 @@ class BondParallel : public BondStyle {
         sm[0] += tally ? block_2d<true>(blk, lo, hi, dt, beta, tan_phi_, nf)
                        : block_2d<false>(blk, lo, hi, dt, beta, tan_phi_, nf);
         sm[1] += nf;
+        if (direct) B.scatter_forces(parts, D, lo, hi);
       }, sums);
       if (sums[1] > 0)  // the failed bonds' released energy, then their loads are cleared
         for (size_t k = 0; k < nb; ++k)
@@ -562,6 +567,7 @@ class BondParallel : public BondStyle {
             sm[0] += e;
           }
         }
+        if (direct) B.scatter_forces(parts, D, lo, hi);
       }, sums);
     } else {
       par::block_reduce<2>(nb, scratch_, [&](size_t lo, size_t hi, double* sm) {
@@ -579,13 +585,14 @@ class BondParallel : public BondStyle {
             sm[0] += e;
           }
         }
+        if (direct) B.scatter_forces(parts, D, lo, hi);
       }, sums);
     }
     if (sums[1] > 0)
       for (size_t k = 0; k < nb; ++k)
         if (fail[k]) sim.break_bond(k, static_cast<CrackMode>(fail[k]), eb[k], B.st(k)[RAD]);
     if (tally) sim.energy.bond_strain += sums[0];
-    B.gather_forces(sim.particles, D);
+    if (!direct) B.gather_forces(sim.particles, D);
   }
 
   std::vector<double> scratch_;

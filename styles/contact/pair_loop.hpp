@@ -74,18 +74,23 @@ void pair_loop(Simulation& sim, const Kernel& law) {
   double* hist = nl.hist.data();
   char* touch = nl.touch.data();
 
-  // Rows run on all threads in fixed blocks; each touching pair's force and torques go to the pair
-  // buffer, which NeighborList::gather_forces sums per particle in pair order, and the energies are
-  // summed in block order: the same bits for any thread count (core/parallel.hpp).
+  // Rows run on all threads in fixed blocks and the energies are summed in block order. On one
+  // thread the forces are scattered straight to the particles in the reference order
+  // (neighbor.hpp); on more, each touching pair's force and torques go to the pair buffer and
+  // NeighborList::gather_forces replays that order per particle: the same bits for any thread count.
   constexpr int S = D2 ? 4 : 9;
-  if (nl.fbuf.size() != nl.nbr.size() * S) nl.fbuf.assign(nl.nbr.size() * S, 0.0);
+  const bool direct = par::max_threads() == 1;
+  if (!direct && nl.fbuf.size() != nl.nbr.size() * S) nl.fbuf.assign(nl.nbr.size() * S, 0.0);
   double* fbuf = nl.fbuf.data();
+  double *FX = p.fx.data(), *FY = p.fy.data(), *FZ = p.fz.data();
+  double *TX = p.tx.data(), *TY = p.ty.data(), *TZ = p.tz.data();
   std::atomic<bool> coincident{false};
   double esum[3] = {0, 0, 0};  // slip, damping, strain
   par::block_reduce<3>(n, nl.scratch, [&](size_t lo, size_t hi, double* es) {
   double e_slip = 0, e_damp = 0, e_strain = 0;
   for (size_t i = lo; i < hi; ++i) {
     const double xi = X[i], yi = Y[i], zi = D2 ? 0.0 : Z[i], ri = R[i];
+    double own[6] = {0, 0, 0, 0, 0, 0};  // direct mode: row i's own sum (F; T)
     for (int q = first[i]; q < first[i + 1]; ++q) {
       const int j = nbr[q];
       const double dx = dom.min_image(0, X[j] - xi), dy = dom.min_image(1, Y[j] - yi),
@@ -175,7 +180,8 @@ void pair_loop(Simulation& sim, const Kernel& law) {
       const double fnt = L.fn + fd;
       const double Fx = fnt * nx + sx, Fy = fnt * ny + sy;
       [[maybe_unused]] const double Fz = fnt * nz + sz;
-      double* fo = fbuf + static_cast<size_t>(q) * S;
+      double fl[S];
+      double* fo = direct ? fl : fbuf + static_cast<size_t>(q) * S;
       // n x Fs
       const double mz = nx * sy - ny * sx;
       if constexpr (D2) {
@@ -227,6 +233,21 @@ void pair_loop(Simulation& sim, const Kernel& law) {
         }
         if (tally && kr > 0.0) e_strain += 0.5 * (mx * mx + my * my + mz * mz) / kr;
       }
+      if (direct) {
+        if constexpr (D2) {
+          own[0] -= fo[0]; own[1] -= fo[1]; own[5] += fo[2];
+          FX[j] += fo[0]; FY[j] += fo[1]; TZ[j] += fo[3];
+        } else {
+          own[0] -= fo[0]; own[1] -= fo[1]; own[2] -= fo[2];
+          own[3] += fo[3]; own[4] += fo[4]; own[5] += fo[5];
+          FX[j] += fo[0]; FY[j] += fo[1]; FZ[j] += fo[2];
+          TX[j] += fo[6]; TY[j] += fo[7]; TZ[j] += fo[8];
+        }
+      }
+    }
+    if (direct) {
+      FX[i] += own[0]; FY[i] += own[1]; TZ[i] += own[5];
+      if constexpr (!D2) { FZ[i] += own[2]; TX[i] += own[3]; TY[i] += own[4]; }
     }
   }
   es[0] += e_slip; es[1] += e_damp; es[2] += e_strain;
@@ -245,7 +266,7 @@ void pair_loop(Simulation& sim, const Kernel& law) {
   sim.energy.slip += esum[0];
   sim.energy.damping += esum[1];
   if (tally) sim.energy.contact_strain += esum[2];
-  nl.gather_forces(p, D2 ? 2 : 3);
+  if (!direct) nl.gather_forces(p, D2 ? 2 : 3);
 }
 
 // Dispatches on the dimension.
