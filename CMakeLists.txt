@@ -38,6 +38,13 @@ endif()
 # vectoriser can use, with the same IEEE result. No contraction into FMA, so builds with and
 # without -march give the same bits.
 add_compile_options(-fno-math-errno -ffp-contract=off)
+# For this machine's vector units (not portable). -fno-trapping-math lets the compiler compute both
+# arms of a selection, which the vectorised 2D bond loop needs; no value changes, so the results are
+# the same bits as the portable build's (bench/RESULTS.md, "Session 3").
+option(CLEAVE_NATIVE "build for this CPU (-march=native -fno-trapping-math)" OFF)
+if(CLEAVE_NATIVE)
+  add_compile_options(-march=native -fno-trapping-math)
+endif()
 
 # The core and every style in one OBJECT library, so each style's static registrar is linked.
 file(GLOB_RECURSE CLEAVE_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/*.cpp ${PROJECT_SOURCE_DIR}/styles/*.cpp)

@@ -4,11 +4,11 @@ disks in 2D and from 10,000 to 1,000,000 spheres in 3D).
 
     /usr/bin/python3 bench/scaling.py [--cleave build/cleave] [--steps 200] [--threads 1] [--only 2d|3d]
 
-Each system is a lattice (hex in 2D, fcc in 3D) of touching particles (radius 0.5005 x spacing, so
-every nearest-neighbour pair is a contact), linear contacts, parallel bonds on every touching pair in
-2D (the bonded case) and unbonded in 3D (the granular case), a small random-free shear velocity so that
-the contacts slide, local damping, fixed box; the rate is cleave's own "particle-steps/s" over the run
-loop. Prints one row per size and the spread of the time per particle-step relative to the median.
+Each system is a lattice of touching particles (radius 0.5005 x the nearest-neighbour distance, so
+every nearest-neighbour pair is a contact), linear contacts, local damping, a uniform drift velocity:
+in 2D a free hex specimen with parallel bonds on every touching pair (the bonded case), in 3D an
+unbonded fcc crystal filling a periodic box (the granular case, 6 contacts per sphere at every size);
+the rate is cleave's own "particle-steps/s" over the run loop. Prints one row per size and the spread of the time per particle-step relative to the median.
 """
 import argparse
 import math
@@ -23,41 +23,44 @@ ROOT = os.path.dirname(HERE)
 
 
 def deck(dim, n, steps):
-    s = 1e-3  # lattice spacing (m)
-    if dim == 2:
-        # hex lattice: rows s apart in x, s*sqrt(3)/2 in y
-        area = n * s * s * math.sqrt(3) / 2
-        side = math.sqrt(area)
-        lat = "hex"
-        zlo, zhi = "-0.5", "0.5"
-        bonds = ("bond_style parallel emod 1e8 kratio 2 tensile 1e15 0 shear 1e15 0\n"
-                 "create_bonds all gap 0.01mm\n")
-        vel = "velocity all set 0.001 0 0\n"
-    else:
-        vol = n * s ** 3 / math.sqrt(2) / 1.0  # fcc of nearest-neighbour distance s: s^3/sqrt(2) per site
-        side = vol ** (1 / 3)
-        lat = "fcc"
-        zlo, zhi = f"{-side / 2:.6g}", f"{side / 2:.6g}"
-        bonds = ""
-        vel = "velocity all set 0.001 0 0\n"
-    h = side / 2
-    # fcc in cleave: SPACING is the cubic cell; nearest neighbours at SPACING/sqrt(2)
-    spacing = s if dim == 2 else s * math.sqrt(2)
-    return f"""units si
-dimension {dim}
-boundary f f {'p' if dim == 2 else 'f'}
-region box block {-h - 2 * s:.6g} {h + 2 * s:.6g} {-h - 2 * s:.6g} {h + 2 * s:.6g} {zlo if dim == 2 else f'{-h - 2 * s:.6g}'} {zhi if dim == 2 else f'{h + 2 * s:.6g}'}
-create_box 1 box
-region spec block {-h:.6g} {h:.6g} {-h:.6g} {h:.6g} {zlo if dim == 2 else f'{-h:.6g}'} {zhi if dim == 2 else f'{h:.6g}'}
-create_particles 1 lattice {lat} {spacing:.6g} region spec radius {0.5005 * s:.6g} density 2500
-contact_style linear kn 1e6 ks 5e5 friction 0.4
-{bonds}{vel}fix nve all nve/sphere damp/local 0.3
+    s = 1e-3  # nearest-neighbour distance (m)
+    tail = f"""contact_style linear kn 1e6 ks 5e5 friction 0.4
+{{bonds}}velocity all set 0.001 0 0
+fix nve all nve/sphere damp/local 0.3
 timestep auto 0.5
 thermo {steps}
 thermo_style custom step atoms ncontact nbond
 thermo_modify progress no
 run {steps}
 """
+    if dim == 3:
+        # A periodic fcc crystal (cubic cell a = s sqrt 2, 4 sites per cell, from lo + a/4) filling
+        # the box exactly: no free surface, so every sphere keeps its 12 neighbours and 6 contacts per
+        # sphere at every size (a free cluster relaxes from its surface inward, and a small one loses
+        # most of its contacts within the run).
+        a = s * math.sqrt(2)
+        nc = max(2, round((n / 4) ** (1 / 3)))
+        L = nc * a
+        return f"""units si
+dimension 3
+boundary p p p
+region box block 0 {L!r} 0 {L!r} 0 {L!r}
+create_box 1 box
+create_particles 1 lattice fcc {a!r} radius {0.5005 * s:.6g} density 2500
+""" + tail.format(bonds="")
+    # hex lattice: rows s apart in x, s*sqrt(3)/2 in y; bonds hold the free specimen together
+    area = n * s * s * math.sqrt(3) / 2
+    h = math.sqrt(area) / 2
+    bonds = ("bond_style parallel emod 1e8 kratio 2 tensile 1e15 0 shear 1e15 0\n"
+             "create_bonds all gap 0.01mm\n")
+    return f"""units si
+dimension 2
+boundary f f p
+region box block {-h - 2 * s:.6g} {h + 2 * s:.6g} {-h - 2 * s:.6g} {h + 2 * s:.6g} -0.5 0.5
+create_box 1 box
+region spec block {-h:.6g} {h:.6g} {-h:.6g} {h:.6g} -0.5 0.5
+create_particles 1 lattice hex {s:.6g} region spec radius {0.5005 * s:.6g} density 2500
+""" + tail.format(bonds=bonds)
 
 
 def run(binary, dim, n, steps, threads):

@@ -1,31 +1,32 @@
-# Red sandstone, parallel-bonded disks, CALIBRATED against the intact laboratory test of the reference
-# study (shared/reference/000_3f05651276dcf7fc.txt, Table 1: UCS 80.43 MPa, E 5.02 GPa).
-# Same keys as red_sandstone.yaml (Table 3 as printed), which is kept unchanged.
+# Red sandstone, parallel-bonded disks, CALIBRATED at the paper's full resolution (res full: r_min
+# 0.2 mm, ratio 1.5, porosity 0.16, about 21,100 disks and 47,400 bonds) against the intact laboratory
+# test of the reference study (shared/reference/000_3f05651276dcf7fc.txt, Table 1: UCS 80.43 MPa,
+# E 5.02 GPa). Same keys as red_sandstone.yaml (Table 3 as printed), which is kept unchanged; the
+# coarse-resolution fit is red_sandstone_calibrated_quick.yaml.
 #
 # Why Table 3 cannot be used as printed: a parallel bond of modulus E_bar fails in tension at a bond
-# strain sigma_c / E_bar, whatever its radius multiplier lambda (its stress is E_bar times its strain).
-# Table 3 gives 50 MPa / 35 GPa = 1.4e-3, so the specimen fails at about 0.14-0.2 % axial strain, while
-# the measured UCS at the measured modulus needs 80.43 / 5020 = 1.6 % (the paper's own PFC2D intact
-# specimen peaks at 1.81 %). Ten runs varying only the unstated parameters (contact modulus and
-# stiffness ratio, lambda, beta, gap) never gave a peak stress above 2.5e-3 of the tangent modulus
-# against the 1.6e-2 needed (examples/ucs_intact/README.md, runs v01-v07 and c04-c07).
+# strain sigma_c / E_bar, whatever its radius multiplier lambda. Table 3 gives 50 MPa / 35 GPa =
+# 1.4e-3, so the specimen fails at about 0.2 % axial strain, while the measured UCS at the measured
+# modulus needs 80.43 / 5020 = 1.6 % (the paper's own PFC2D intact specimen peaks at 1.81 %).
 #
-# The departure chosen (the smallest found that meets both targets, see the calibration table):
-#   * both moduli scaled by the same factor 4.4/35 = 0.126 (sets E; the bond/contact modulus ratio of
-#     1, PFC practice and this project's Table-3 reading, is kept);
-#   * both bond strengths scaled by 76.5/50 = 1.53 with the same 10 % scatter (sets the peak);
-# so the bond failure strain sigma_c / E_bar becomes 76.5 MPa / 4.4 GPa = 1.7e-2, of the order the
-# paper's own result (78.73 MPa at 1.81 % strain) implies. Tensile = shear strength, the 10 % coefficient of
-# variation, friction, stiffness ratio, particle size and density stay as in Table 3; every unstated
-# value stays as in red_sandstone.yaml.
-# Quick-resolution result, mean of packing seeds 7, 8, 9 (runs c09): peak 80.0 MPa (target 80.43),
-# E_t50 5.13 GPa (target 5.02), peak strain 1.72 %; seed to seed the peak scatters by +-7 % (75.0, 86.8,
-# 78.3 MPa), code at 0e34d9d; at 23a1d3e (performance commits that reorder sums) 79.4 MPa and 5.15 GPa
-# (72.7, 87.3, 78.3 MPa). See examples/ucs_intact/README.md.
-# Valid for `res quick` only: at `res full` (porosity 0.16, 4.5 bonds per disk) the same set is about
-# 35 % stiffer (6.9 GPa tangent at 20-40 MPa, one incomplete run); a full-resolution fit is still to do.
+# The departure chosen: ONLY the two moduli change, by the same factor 3.15 / 35 = 0.09 (the
+# bond/contact modulus ratio 1 of PFC practice is kept). The bond strengths are Table 3's, 50 +- 5 MPa.
+#
+# How it was found (one full-resolution run, then a similarity step). Start: the quick-resolution set
+# (moduli 4.4 GPa, strengths 76.5 +- 7.65 MPa). Full-resolution intact run, seed 7, code accb000:
+#   /tmp/cleave -in examples/ucs_flaw/in.ucs -var alpha intact -var res full -var seed 7 \
+#                -var params red_sandstone_calibrated_quick.yaml -threads 2
+# gave a peak of 120.8 MPa at 1.83 % strain and E_t50 = 6.99 GPa (2,551 cracks, 2,051 tensile),
+# 428,000 steps in 1,593 s on 2 threads. Quasi-statically, scaling every stiffness by k and every
+# strength by s scales all forces by s and all displacements by s / k (friction and local damping are
+# ratios), so the peak stress scales by s and the modulus by k:
+#   k = 5.02 / 6.99 = 0.718 -> moduli 4.4 GPa x 0.718 = 3.16 GPa (3.15 used)
+#   s = 80.43 / 120.8 = 0.666 -> strengths 76.5 MPa x 0.666 = 50.9 MPa, within 2 % of Table 3's 50 MPa,
+#   so Table 3's 50 +- 5 MPa is kept: predicted peak 120.8 x 50 / 76.5 = 79.0 MPa (target 80.43),
+#   E 6.99 x 3.15 / 4.4 = 5.00 GPa (target 5.02), peak strain about 1.7 %.
+# The check is the intact row of the full-resolution sweep (examples/ucs_flaw/results.csv).
 material: red sandstone
-source: Table 3 of the reference study with moduli and bond strengths recalibrated to Table 1 (intact UCS, E), res quick, seeds 7-9
+source: Table 3 of the reference study with both moduli recalibrated to Table 1 (intact UCS, E) at full resolution, seed 7
 params:
   # --- Table 3, unchanged ---
   rmin: 0.2mm            # minimum particle radius
@@ -33,27 +34,22 @@ params:
   density: 2400          # kg/m^3 (particle density)
   friction: 0.4          # particle friction coefficient
   pb_kratio: 1.5         # parallel-bond stiffness ratio kn_bar/ks_bar
-  # --- Table 3 values CHANGED by the calibration ---
-  pb_emod: 4.4GPa        # Table 3: 35 GPa. Scaled with contact_emod so that E_t50 = 5.1 GPa (target 5.02);
-                         #   runs c03 (4.5 GPa: 5.19), c06 (4.4 GPa: 4.91), c08 (4.94), c09 (5.13)
-  pb_tensile: 76.5MPa    # Table 3: 50 MPa. Sets the peak (80.43 MPa target): runs c03 (77: 73.4 MPa),
-                         #   c06 (84: 83.8), c08 (81: 80.4 for seed 7 but 86.2 over seeds 7-9, s08, s09),
-                         #   c09 (76.5: 80.0 over seeds 7-9)
-  pb_tensile_sd: 7.65MPa #   10 % scatter, as Table 3's 50 +- 5
-  pb_shear: 76.5MPa      # Table 3: 50 MPa; kept equal to the tensile strength, as in Table 3
-  pb_shear_sd: 7.65MPa   #   10 % scatter, as Table 3
+  pb_tensile: 50MPa      # parallel-bond tensile strength
+  pb_tensile_sd: 5MPa    #   standard deviation (Table 3: 50 +- 5)
+  pb_shear: 50MPa        # parallel-bond cohesion (shear strength)
+  pb_shear_sd: 5MPa      #   standard deviation
+  # --- Table 3 value CHANGED by the calibration ---
+  pb_emod: 3.15GPa       # Table 3: 35 GPa. Sets E_t50 (target 5.02 GPa), see the header
   # --- not stated in the paper ---
-  contact_emod: 4.4GPa   # = pb_emod (PFC practice, as red_sandstone.yaml); lowering it alone (run v01)
-                         #   or with lambda (v05, v06) softens the specimen but also weakens it
-  contact_kratio: 1.5    # as the bond's; 3.0 changed peak and E by < 2 % (run v04)
-  pb_lambda: 1.0         # PFC default; 0.5 halves the strength with Table 3 (run v03)
-  pb_beta: 1.0           # Potyondy and Cundall (2004); beta 0 is stronger (+26-47 %, runs v02, c07) but
-                         #   makes shear cracks outnumber tensile ones about 4:1, against the paper's
-                         #   tensile-dominated cracking, so it is not used to gain strength
+  contact_emod: 3.15GPa  # = pb_emod (PFC practice, as red_sandstone.yaml)
+  contact_kratio: 1.5    # as the bond's; 3.0 changed peak and E by < 2 % (quick run v04)
+  pb_lambda: 1.0         # PFC default
+  pb_beta: 1.0           # Potyondy and Cundall (2004); beta 0 makes shear cracks outnumber tensile ones
   damping: 0.7           # PFC's default local damping coefficient
-  porosity: 0.16         # 2D area porosity of PFC2D rock models (res quick packs at + 0.03)
-  gap: 0.02mm            # installation gap: 10 % of r_min; 0.05 mm: +26 % peak with Table 3 (v07) but
-                         #   no gain at the calibrated moduli (c05)
-  platen_speed: 0.05     # m/s per platen (strain rate 1/s); halving it changes the quick intact peak by
-                         #   -1.2 % over seeds 7-9 (runs q, examples/ucs_intact/README.md)
+  porosity: 0.16         # 2D area porosity of PFC2D rock models
+  gap: 0.02mm            # installation gap: 10 % of r_min
+  platen_speed: 0.05     # m/s per platen (strain rate 1/s). Quasi-static: halving it changed the quick
+                         #   intact peak by -1.2 % (seeds 7-9); doubling it (0.1) raised the medium
+                         #   intact peak by +2.3 % (106.3 -> 108.8 MPa, seed 7), so 0.05 is the fastest
+                         #   rate of the two that meets the 2 % criterion
   seed: 7                # packing seed

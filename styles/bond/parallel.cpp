@@ -25,6 +25,7 @@
 //     displacement. They never break and count in nbond (crack_closure effect: the concave start).
 //   rate C eps0: strengths scale by 1 + C ln(max(1, |dUn/dt| / (L eps0))), L = R_a + R_b, the bond's
 //     normal strain rate (rate_dependence effect: stronger at faster loading).
+#include <bit>
 #include <cmath>
 #include <numbers>
 #include <set>
@@ -405,6 +406,12 @@ class BondParallel : public BondStyle {
   // bonds and failures are masks. A failed bond gets its mode in fail[k] and keeps its loads in the
   // state; kernel() then takes its strain energy and clears it (rare, scalar). Not for periodic
   // x or y (minimum image) or the rate effect (a logarithm): those take bond_2d().
+  // c ? a : b as bit operations: the same bits, but the compiler cannot turn it back into a
+  // branch (and then into conditional stores, which stop the vectoriser).
+  static double sel(bool c, double a, double b) {
+    const uint64_t m = 0 - static_cast<uint64_t>(c);
+    return std::bit_cast<double>((std::bit_cast<uint64_t>(a) & m) | (std::bit_cast<uint64_t>(b) & ~m));
+  }
   struct Block2D {
     const double* __restrict x;
     const double* __restrict y;
@@ -418,6 +425,7 @@ class BondParallel : public BondStyle {
     double* __restrict state;
     double* __restrict f;
     char* __restrict fail;
+    double* __restrict e;  // per-bond stored energy (Tally)
   };
   template <bool Tally>
   static double block_2d(const Block2D& B, size_t lo, size_t hi, double dt, double beta, double tan_phi,
@@ -425,48 +433,67 @@ class BondParallel : public BondStyle {
     double stored = 0, nf = 0;
     const double hd = 0.5 * dt;
     const bool upd = dt != 0;
-#pragma omp simd reduction(+ : stored, nf)
+    // The arrays as local restrict pointers: read through the struct, every store (fail[] is char,
+    // which may alias anything) would make the compiler reload them, and the loop would not vectorise.
+    const double* __restrict X = B.x;
+    const double* __restrict Y = B.y;
+    const double* __restrict VX = B.vx;
+    const double* __restrict VY = B.vy;
+    const double* __restrict WZ = B.wz;
+    const double* __restrict R = B.r;
+    const int* __restrict IA = B.ia;
+    const int* __restrict IB = B.ib;
+    const char* __restrict BROKEN = B.broken;
+    double* __restrict STATE = B.state;
+    double* __restrict FO = B.f;
+    char* __restrict FAIL = B.fail;
+    double* __restrict EB = B.e;
+    // The failure count is a sum of small integers (exact in any order). The stored energy is kept
+    // per bond and summed in bond order after the loop: a SIMD reduction would add it lane by lane,
+    // and builds for different vector widths would then differ in the last bits.
+#pragma omp simd reduction(+ : nf)
     for (size_t k = lo; k < hi; ++k) {
-      double* s = B.state + k * NSLOT2;
-      double* f = B.f + k * 4;
-      const int a = B.ia[k], b = B.ib[k];
-      const double dx = B.x[b] - B.x[a], dy = B.y[b] - B.y[a];
-      const double Ra = B.r[a], Rb = B.r[b];
+      double* s = STATE + k * NSLOT2;
+      double* f = FO + k * 4;
+      const int a = IA[k], b = IB[k];
+      const double dx = X[b] - X[a], dy = Y[b] - Y[a];
+      const double Ra = R[a], Rb = R[b];
       const double dist = std::sqrt(dx * dx + dy * dy);
       const double inv = 1.0 / dist;  // (divisions are unconditional: a branch would stop the vectoriser)
-      const double nx = dist > 0 ? dx * inv : 1.0, ny = dist > 0 ? dy * inv : 0.0;
+      const double nx = sel(dist > 0, dx * inv, 1.0), ny = sel(dist > 0, dy * inv, 0.0);
       const double la = 0.5 * (Ra - Rb + dist);
-      const double dvx = B.vx[b] - B.vx[a], dvy = B.vy[b] - B.vy[a];
+      const double dvx = VX[b] - VX[a], dvy = VY[b] - VY[a];
       const double mx = dx - hd * dvx, my = dy - hd * dvy;
       const double lm = std::sqrt(mx * mx + my * my);
       const double invm = 1.0 / lm;
-      const double nmx = lm > 0 ? mx * invm : nx, nmy = lm > 0 ? my * invm : ny;
+      const double nmx = sel(lm > 0, mx * invm, nx), nmy = sel(lm > 0, my * invm, ny);
       const double lam = 0.5 * (Ra - Rb + lm);
-      const double W = B.wz[b] * (lam - lm) - B.wz[a] * lam;
+      const double W = WZ[b] * (lam - lm) - WZ[a] * lam;
       const double vrx = dvx - W * nmy, vry = dvy + W * nmx;
       const double vrn = vrx * nmx + vry * nmy;
       const double kn = s[KN], A = s[AREA], ka = kn * A;
       const bool open = s[APERT] > 0;
-      const bool gone = B.broken[k] != 0;
+      const bool gone = BROKEN[k] != 0;
 
       // an open microcrack: compression only, once closed
-      const double un = s[UN] + ((open & !gone & upd) ? dt * vrn : 0.0);
-      const double Fc = ka * std::min(0.0, un + s[APERT]);
+      const double un = s[UN] + sel(open & !gone & upd, dt * vrn, 0.0);
+      const double gap = un + s[APERT];
+      const double Fc = ka * sel(gap < 0.0, gap, 0.0);  // std::min(0.0, gap)
 
       // the parallel bond
       const double tx = -ny, ty = nx;
       double n0x = s[NX], n0y = s[NY];
       const bool fresh = (n0x == 0) & (n0y == 0);
-      n0x = fresh ? nx : n0x;
-      n0y = fresh ? ny : n0y;
+      n0x = sel(fresh, nx, n0x);
+      n0y = sel(fresh, ny, n0y);
       const double Fsx0 = s[FSX], Fsy0 = s[FSY];
-      const double fs0 = (n0x * nx + n0y * ny > -0.5) ? n0x * Fsy0 - n0y * Fsx0 : Fsx0 * tx + Fsy0 * ty;
+      const double fs0 = sel(n0x * nx + n0y * ny > -0.5, n0x * Fsy0 - n0y * Fsx0, Fsx0 * tx + Fsy0 * ty);
       const double dun = dt * vrn;
       const double inc_t = dt * (vrx * tx + vry * ty) - dun * (nmx * tx + nmy * ty);
       const double fs = fs0 - s[KS] * A * inc_t;
-      const double Fsx = upd ? fs * tx : Fsx0, Fsy = upd ? fs * ty : Fsy0;
+      const double Fsx = sel(upd, fs * tx, Fsx0), Fsy = sel(upd, fs * ty, Fsy0);
       const double Fn = s[FN] + ka * dun;
-      const double Mz = s[MBZ] - kn * s[INER] * dt * (B.wz[b] - B.wz[a]);
+      const double Mz = s[MBZ] - kn * s[INER] * dt * (WZ[b] - WZ[a]);
 
       const double invA = 1.0 / A;
       const double sig_n = Fn * invA;
@@ -481,28 +508,30 @@ class BondParallel : public BondStyle {
       // that into a conditional store, which stops the vectoriser. (A broken bond's normal follows
       // its pair; nothing reads it.)
       s[UN] = un;
-      s[FN] = gone ? 0.0 : (open ? Fc : Fn);
-      s[FSX] = skip ? 0.0 : Fsx;
-      s[FSY] = skip ? 0.0 : Fsy;
-      s[MBZ] = skip ? 0.0 : Mz;
+      s[FN] = sel(gone, 0.0, sel(open, Fc, Fn));
+      s[FSX] = sel(skip, 0.0, Fsx);
+      s[FSY] = sel(skip, 0.0, Fsy);
+      s[MBZ] = sel(skip, 0.0, Mz);
       s[NX] = nx;
       s[NY] = ny;
       const bool zero = gone | (mode != 0);
       const double fs_t = Fsx * tx + Fsy * ty;
-      const double Fx = open ? -Fc * nx : -Fn * nx + Fsx, Fy = open ? -Fc * ny : -Fn * ny + Fsy;
-      f[0] = zero ? 0.0 : Fx;
-      f[1] = zero ? 0.0 : Fy;
-      f[2] = (zero | open) ? 0.0 : -la * fs_t - Mz;
-      f[3] = (zero | open) ? 0.0 : (la - dist) * fs_t + Mz;
-      B.fail[k] = static_cast<char>(mode);
-      nf += mode != 0 ? 1.0 : 0.0;
+      const double Fx = sel(open, -Fc * nx, -Fn * nx + Fsx), Fy = sel(open, -Fc * ny, -Fn * ny + Fsy);
+      f[0] = sel(zero, 0.0, Fx);
+      f[1] = sel(zero, 0.0, Fy);
+      f[2] = sel(zero | open, 0.0, -la * fs_t - Mz);
+      f[3] = sel(zero | open, 0.0, (la - dist) * fs_t + Mz);
+      FAIL[k] = static_cast<char>(mode);
+      nf += static_cast<double>(mode != 0);
       if constexpr (Tally) {
         const double ksa = s[KS] * A, kb = kn * s[INER];
         const double e_pb = 0.5 * (Fn * Fn / ka + (Fsx * Fsx + Fsy * Fsy) / ksa + Mz * Mz / kb);
         const double e_mc = 0.5 * Fc * Fc / ka;
-        stored += zero ? 0.0 : (open ? e_mc : e_pb);
+        EB[k] = sel(zero, 0.0, sel(open, e_mc, e_pb));
       }
     }
+    if constexpr (Tally)
+      for (size_t k = lo; k < hi; ++k) stored += EB[k];
     nfail = static_cast<int>(nf);
     return stored;
   }
@@ -532,7 +561,7 @@ class BondParallel : public BondStyle {
     if (simd2d) {
       const auto& p = sim.particles;
       const Block2D blk{p.x.data(), p.y.data(), p.vx.data(), p.vy.data(), p.wz.data(), p.radius.data(),
-                        B.ia.data(), B.ib.data(), broken, B.state.data(), fb, fail};
+                        B.ia.data(), B.ib.data(), broken, B.state.data(), fb, fail, eb};
       const double beta = beta_;
       par::block_reduce<2>(nb, scratch_, [&](size_t lo, size_t hi, double* sm) {
         int nf = 0;
