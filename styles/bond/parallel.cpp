@@ -406,11 +406,17 @@ class BondParallel : public BondStyle {
   // bonds and failures are masks. A failed bond gets its mode in fail[k] and keeps its loads in the
   // state; kernel() then takes its strain energy and clears it (rare, scalar). Not for periodic
   // x or y (minimum image) or the rate effect (a logarithm): those take bond_2d().
-  // c ? a : b as bit operations: the same bits, but the compiler cannot turn it back into a
-  // branch (and then into conditional stores, which stop the vectoriser).
+  // c ? a : b. Where the loop can vectorise (AVX2/AVX-512 builds, -DCLEAVE_NATIVE) as bit
+  // operations, the same bits, which the compiler cannot turn back into a branch (and then into
+  // conditional stores, which stop the vectoriser). The portable build cannot vectorise the loop
+  // anyway (no gather in SSE2), and there the bit operations in scalar code cost about 15 %.
   static double sel(bool c, double a, double b) {
+#if defined(__AVX2__) || defined(__AVX512F__)
     const uint64_t m = 0 - static_cast<uint64_t>(c);
     return std::bit_cast<double>((std::bit_cast<uint64_t>(a) & m) | (std::bit_cast<uint64_t>(b) & ~m));
+#else
+    return c ? a : b;
+#endif
   }
   struct Block2D {
     const double* __restrict x;
