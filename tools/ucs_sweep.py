@@ -33,6 +33,10 @@ SHARED = os.path.join(ROOT, "..", "shared", "data", "red_sandstone")
 # The paper's Table 4 and the measurements (copied so the tool runs without ../shared).
 PAPER = {"0": 46.54, "15": 52.89, "30": 52.63, "45": 56.81, "60": 65.80, "75": 70.63, "90": 72.07, "intact": 78.73}
 LAB = {"0": 80.43 * (1 - 0.533), "90": 80.43 * (1 - 0.056), "intact": 80.43}
+# The rest of Table 4 (PFC2D): peak strain (%), microcracks, damage D.
+PAPER_T4 = {"0": (0.97, 3300, 0.0087), "15": (1.06, 3379, 0.016), "30": (1.08, 3609, 0.018),
+            "45": (1.18, 4865, 0.036), "60": (1.27, 5589, 0.051), "75": (1.31, 5985, 0.050),
+            "90": (1.33, 7352, 0.067), "intact": (1.81, 8822, 0.087)}
 
 
 def finished(d):
@@ -72,12 +76,15 @@ def row_for(angle, d):
 
 def markdown(rows):
     out = ["| dip angle | cleave peak (MPa) | paper PFC2D (MPa) | measured (MPa) | cleave peak strain (%) | "
-           "cleave E (GPa) | cracks (tensile/shear) | D |", "|---|---|---|---|---|---|---|---|"]
+           "paper peak strain (%) | cleave E (GPa) | cracks (tensile/shear) | paper microcracks | D | paper D |",
+           "|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
         a = r["dip_angle_deg"]
         lab = f"{LAB[a]:.2f}" if a in LAB else "-"
+        ps, pc, pd = PAPER_T4.get(a, ("-", "-", "-"))
         out.append(f"| {a} | {r['peak_strength_MPa']} | {PAPER.get(a, '-')} | {lab} | {r['peak_strain_percent']} | "
-                   f"{r['E_GPa']} | {r['n_cracks']} ({r['n_tensile']}/{r['n_shear']}) | {r['damage_D']} |")
+                   f"{ps} | {r['E_GPa']} | {r['n_cracks']} ({r['n_tensile']}/{r['n_shear']}) | {pc} | "
+                   f"{r['damage_D']} | {pd} |")
     return "\n".join(out) + "\n"
 
 
