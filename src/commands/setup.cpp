@@ -5,6 +5,7 @@
 
 #include <fmt/format.h>
 
+#include "core/chunks.hpp"
 #include "core/simulation.hpp"
 #include "input/input.hpp"
 
@@ -175,11 +176,24 @@ void cmd_neigh_modify(Simulation& sim, const Command& c) {
   }
 }
 
+// processors N|* [chunks K|auto]: threads (`*` keeps the -threads value) and the ownership chunks
+// of the force loops (core/chunks.hpp). Results are the same bits for any N at a given chunk count.
 void cmd_processors(Simulation& sim, const Command& c) {
   Args a(c);
-  long long n = a.integer("threads", Check::Positive);
-  a.expect_end();
-  sim.nthreads = static_cast<int>(n);
+  if (a.peek_is("*")) a.word("threads");
+  else sim.nthreads = static_cast<int>(a.integer("threads", Check::Positive));
+  while (!a.done()) {
+    a.keyword({"chunks"});
+    if (a.peek_is("auto")) {
+      a.word("chunks");
+      sim.chunks = 0;
+    } else {
+      long long k = a.integer("chunks", Check::Positive);
+      if (k > par::kMaxChunks)
+        throw InputError(c.loc, fmt::format("processors: chunks must be at most {}, not {}", par::kMaxChunks, k));
+      sim.chunks = static_cast<int>(k);
+    }
+  }
 }
 
 // error "TEXT": stop the deck with `ERROR: file:line: TEXT` (for decks that check their own variables).
@@ -204,6 +218,6 @@ CLEAVE_COMMAND("group", cmd_group, "group ID region|type|id|subtract|union|inter
 CLEAVE_COMMAND("timestep", cmd_timestep, "timestep DT | timestep auto [SAFETY]")
 CLEAVE_COMMAND("neighbor", cmd_neighbor, "neighbor SKIN bin")
 CLEAVE_COMMAND("neigh_modify", cmd_neigh_modify, "neigh_modify sort N")
-CLEAVE_COMMAND("processors", cmd_processors, "processors NTHREADS")
+CLEAVE_COMMAND("processors", cmd_processors, "processors NTHREADS|* [chunks K|auto]")
 
 }  // namespace cleave

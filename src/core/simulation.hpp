@@ -129,6 +129,8 @@ class Simulation : public InputHost {
   double dt_safety = -1;     // >0: `timestep auto SAFETY`, recomputed at each run
   int64_t run_start = 0, run_stop = 0, run_steps = 0;
   double cpu_start = 0;      // wall clock at run start
+  // Wall-clock seconds per section of the last run, printed like LAMMPS's timing breakdown.
+  struct Timers { double pair = 0, bond = 0, neigh = 0, modify = 0, output = 0; } timers;
   int64_t restart_every = 0;
   std::string restart_file;
   RestartPending restart_pending;   // set by read_restart, taken by cmd_fix / cmd_bond_style / cmd_contact_style
@@ -137,6 +139,7 @@ class Simulation : public InputHost {
   bool setup_valid = false;  // a run has set up with the current styles (else `run N pre no` sets up anyway)
   double energy_check_tol = -1;  // >0: warn when the energy balance drifts by more than this fraction
   int nthreads = 1;
+  int chunks = 0;            // ownership chunks of the force loops (0: from the particle count; core/chunks.hpp)
 
  private:
   void reset_state();

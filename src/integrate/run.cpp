@@ -31,12 +31,19 @@ std::string hms(double s) {
 
 bool Simulation::interrupted() const { return g_signal != 0; }
 
+// Each part is charged to `timers` (LAMMPS's Pair / Bond / Modify sections).
 void Simulation::compute_forces() {
+  double t0 = now();
   particles.zero_forces();
   if (energy.tally) { energy.contact_strain = 0; energy.bond_strain = 0; energy.wall_strain = 0; }
   if (contact) contact->compute(*this);
+  double t1 = now();
   if (bond_style) bond_style->compute(*this);
+  double t2 = now();
   for (auto& f : fixes) f->post_force(*this);
+  timers.pair += t1 - t0;
+  timers.bond += t2 - t1;
+  timers.modify += now() - t2;
 }
 
 void Simulation::setup_run() {
@@ -132,20 +139,29 @@ void Simulation::run(int64_t nsteps, bool pre) {
   double last_progress = cpu_start;
   bool tty = isatty(fileno(stdout));
   int64_t done = 0;
+  timers = Timers{};
   for (int64_t s = 0; s < nsteps; ++s) {
     int64_t next = step + 1;
     energy.tally = next == run_stop || (thermo->every > 0 && next % thermo->every == 0) || energy_check_tol > 0;
+    double t0 = now();
     for (auto& f : fixes) f->initial_integrate(*this);
     step = next;
     time += dt;
+    double t1 = now();
     if (neighbor.needs_build(*this)) neighbor.build(*this);
+    double t2 = now();
     compute_forces();
+    double t3 = now();
     for (auto& f : fixes) f->final_integrate(*this);
     for (auto& f : fixes) f->end_of_step(*this);
     ++done;
     if (check_numerics && (step % 50 == 0 || step == run_stop)) check_particles();
     bool stop = halt_ || g_signal != 0;
+    double t4 = now();
     end_of_step_output(step == run_stop || stop);
+    timers.modify += (t1 - t0) + (t4 - t3);
+    timers.neigh += t2 - t1;
+    timers.output += now() - t4;
     if (stop) break;
     if (progress && screen_ && (step & 63) == 0) {
       double t = now();

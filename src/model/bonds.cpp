@@ -7,85 +7,83 @@
 
 namespace cleave {
 
-void BondStore::prepare_buffers(int dim) {
+void BondStore::prepare_buffers(int dim, const par::Chunks& ch) {
+  const size_t n = ch.n;
   // Sized, not cleared: the style writes every bond's slots (zeros for broken bonds) each step.
   if (fbuf.size() != size() * fstride(dim)) fbuf.assign(size() * fstride(dim), 0.0);
   if (fail.size() != size()) fail.assign(size(), 0);
+  if (cross_version_ == version && cross_n_ == n && cross_dim_ == dim && chunks_.K == ch.K) return;
+  // Chunk ranges need the bonds in the order of their lower particle index. Any other order is
+  // made the canonical one (sort_by_particles: lower index, then higher), so that the order of the
+  // force terms follows from the particle order alone, also after read_restart.
+  auto key = [&](size_t k) {
+    return std::pair(std::min(ia[k], ib[k]), std::max(ia[k], ib[k]));
+  };
+  for (size_t k = 1; k < size(); ++k)
+    if (key(k) < key(k - 1)) { sort_by_particles(); break; }
+  chunks_ = ch;
+  cbounds_.assign(static_cast<size_t>(ch.K) + 1, size());
+  size_t k = 0;
+  for (int c = 0; c < ch.K; ++c) {
+    while (k < size() && static_cast<size_t>(std::min(ia[k], ib[k])) < ch.lo(c)) ++k;
+    cbounds_[static_cast<size_t>(c)] = k;
+  }
+  cross_.build(size(), n, dim, [&](size_t b) {
+    const int lo = std::min(ia[b], ib[b]), hi = std::max(ia[b], ib[b]);
+    return ch.of(static_cast<size_t>(lo)) == ch.of(static_cast<size_t>(hi)) ? -1 : hi;
+  });
+  cross_version_ = version;
+  cross_n_ = n;
+  cross_dim_ = dim;
 }
 
-void BondStore::gather_forces(Particles& p, int dim) {
-  const size_t n = p.size();
-  if (csr_version_ != version || csr_n_ != n) {
-    pfirst_.assign(n + 1, 0);
-    for (size_t k = 0; k < size(); ++k) { ++pfirst_[ia[k] + 1]; ++pfirst_[ib[k] + 1]; }
-    for (size_t i = 0; i < n; ++i) pfirst_[i + 1] += pfirst_[i];
-    plist_.assign(pfirst_[n], 0);
-    std::vector<int> fill(pfirst_.begin(), pfirst_.end() - 1);
-    for (size_t k = 0; k < size(); ++k) {
-      plist_[fill[ia[k]]++] = static_cast<int>(2 * k);
-      plist_[fill[ib[k]]++] = static_cast<int>(2 * k + 1);
-    }
-    csr_version_ = version;
-    csr_n_ = n;
-  }
-  const int st = fstride(dim);
-  const double* fb = fbuf.data();
-  const int* pf = pfirst_.data();
-  const int* pl = plist_.data();
-  double *FX = p.fx.data(), *FY = p.fy.data(), *FZ = p.fz.data();
-  double *TX = p.tx.data(), *TY = p.ty.data(), *TZ = p.tz.data();
-  // Each particle's terms in bond order, added to its force as they come: the order of
-  // scatter_forces() over all bonds, so one thread may scatter instead (same bits).
-  if (dim == 2) {
-#pragma omp parallel for schedule(static)
-    for (long i = 0; i < static_cast<long>(n); ++i) {
-      double fx = FX[i], fy = FY[i], tz = TZ[i];
-      for (int q = pf[i]; q < pf[i + 1]; ++q) {
-        const int e = pl[q];
-        const double* f = fb + static_cast<size_t>(e >> 1) * 4;
-        if (e & 1) { fx += f[0]; fy += f[1]; tz += f[3]; }   // i is b: +F
-        else { fx -= f[0]; fy -= f[1]; tz += f[2]; }          // i is a: -F
-      }
-      FX[i] = fx; FY[i] = fy; TZ[i] = tz;
-    }
-  } else {
-#pragma omp parallel for schedule(static)
-    for (long i = 0; i < static_cast<long>(n); ++i) {
-      double a[6] = {FX[i], FY[i], FZ[i], TX[i], TY[i], TZ[i]};
-      for (int q = pf[i]; q < pf[i + 1]; ++q) {
-        const int e = pl[q];
-        const double* f = fb + static_cast<size_t>(e >> 1) * st;
-        if (e & 1) {
-          for (int c = 0; c < 3; ++c) { a[c] += f[c]; a[3 + c] += f[6 + c]; }
-        } else {
-          for (int c = 0; c < 3; ++c) { a[c] -= f[c]; a[3 + c] += f[3 + c]; }
-        }
-      }
-      FX[i] = a[0]; FY[i] = a[1]; FZ[i] = a[2]; TX[i] = a[3]; TY[i] = a[4]; TZ[i] = a[5];
-    }
-  }
-}
-
-void BondStore::scatter_forces(Particles& p, int dim, size_t lo, size_t hi) const {
+void BondStore::scatter_forces(Particles& p, int dim, size_t lo, size_t hi) {
   const double* fb = fbuf.data();
   const int *A = ia.data(), *Bv = ib.data();
+  const int* xslot = cross_.slot.data();
+  double* xb = cross_.buf.data();
   double *FX = p.fx.data(), *FY = p.fy.data(), *FZ = p.fz.data();
   double *TX = p.tx.data(), *TY = p.ty.data(), *TZ = p.tz.data();
+  // The particle of the other chunk (the higher index) gets its terms in its cross slot.
   if (dim == 2) {
     for (size_t k = lo; k < hi; ++k) {
       const double* f = fb + k * 4;
-      const int a = A[k], b = Bv[k];
-      FX[a] -= f[0]; FY[a] -= f[1]; TZ[a] += f[2];
-      FX[b] += f[0]; FY[b] += f[1]; TZ[b] += f[3];
+      const int a = A[k], b = Bv[k], xs = xslot[k];
+      if (xs < 0) {
+        FX[a] -= f[0]; FY[a] -= f[1]; TZ[a] += f[2];
+        FX[b] += f[0]; FY[b] += f[1]; TZ[b] += f[3];
+      } else {
+        double* t = xb + static_cast<size_t>(xs) * 3;
+        if (a > b) {
+          t[0] = -f[0]; t[1] = -f[1]; t[2] = f[2];
+          FX[b] += f[0]; FY[b] += f[1]; TZ[b] += f[3];
+        } else {
+          FX[a] -= f[0]; FY[a] -= f[1]; TZ[a] += f[2];
+          t[0] = f[0]; t[1] = f[1]; t[2] = f[3];
+        }
+      }
     }
   } else {
     for (size_t k = lo; k < hi; ++k) {
       const double* f = fb + k * 9;
-      const int a = A[k], b = Bv[k];
-      FX[a] -= f[0]; FY[a] -= f[1]; FZ[a] -= f[2]; TX[a] += f[3]; TY[a] += f[4]; TZ[a] += f[5];
-      FX[b] += f[0]; FY[b] += f[1]; FZ[b] += f[2]; TX[b] += f[6]; TY[b] += f[7]; TZ[b] += f[8];
+      const int a = A[k], b = Bv[k], xs = xslot[k];
+      double* t = xs < 0 ? nullptr : xb + static_cast<size_t>(xs) * 6;
+      if (t && a > b) {
+        t[0] = -f[0]; t[1] = -f[1]; t[2] = -f[2]; t[3] = f[3]; t[4] = f[4]; t[5] = f[5];
+      } else {
+        FX[a] -= f[0]; FY[a] -= f[1]; FZ[a] -= f[2]; TX[a] += f[3]; TY[a] += f[4]; TZ[a] += f[5];
+      }
+      if (t && a < b) {
+        t[0] = f[0]; t[1] = f[1]; t[2] = f[2]; t[3] = f[6]; t[4] = f[7]; t[5] = f[8];
+      } else {
+        FX[b] += f[0]; FY[b] += f[1]; FZ[b] += f[2]; TX[b] += f[6]; TY[b] += f[7]; TZ[b] += f[8];
+      }
     }
   }
+}
+
+void BondStore::add_cross(Particles& p, int dim, int chunk) const {
+  cross_.add(p, dim, chunks_.lo(chunk), chunks_.lo(chunk + 1), nullptr);
 }
 
 void BondStore::reserve(size_t n) {

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "core/chunks.hpp"
 #include "core/registry.hpp"
 
 namespace cleave {
@@ -36,25 +37,34 @@ struct BondStore {
   int64_t created = 0;           // bonds ever created (the C of damage D = Cd / C)
   int64_t nbroken = 0, ntensile = 0, nshear = 0;
 
- private:
-  std::vector<int> pfirst_, plist_;    // CSR: bonds of particle i as 2*k + (0: i is a, 1: i is b)
-  uint64_t csr_version_ = ~0ull;
-  size_t csr_n_ = 0;
+private:
+  par::CrossTerms cross_;
+  std::vector<size_t> cbounds_;        // bonds of chunk c: [cbounds_[c], cbounds_[c + 1])
+  uint64_t cross_version_ = ~0ull;
+  size_t cross_n_ = 0;
+  int cross_dim_ = 0;
+  par::Chunks chunks_{0};               // the partition the ranges and slots are for
 
  public:
 
-  // Deterministic parallel force accumulation: a style writes each bond's force and torques into
-  // `fbuf` (stride fstride(dim)). The reference order is bond order: each bond's terms added to
-  // its two particles' forces as they come. On one thread a style calls scatter_forces() on each
-  // block of bonds once it is computed (in order); on more, gather_forces() afterwards adds, per
-  // particle and in parallel, its bonds' terms in bond order. The same bits for any thread count.
-  //   2D: [Fx, Fy on b; Tz on a; Tz on b]   3D: [F on b (3); T on a (3); T on b (3)]
+  // Deterministic parallel force accumulation (core/chunks.hpp). A bond is owned by the chunk of
+  // its lower particle index; the bonds are kept in that order (sort_by_particles), so a chunk's
+  // bonds are the range chunk_bounds()[c] .. [c + 1]. A style's kernel:
+  //   prepare_buffers(dim, chunks);                  // sizes fbuf/fail; chunk ranges and cross slots
+  //   par::chunk_reduce<M>(chunks, chunk_bounds(), scratch, [&](lo, hi, sums) {
+  //     ... write bond k's terms into fbuf for k in [lo, hi) ...
+  //     scatter_forces(p, dim, lo, hi);              // in bond order, while the block is in cache
+  //   }, [&](int c) { add_cross(p, dim, c); }, sums);
+  // Each particle then holds its direct terms in bond order plus its cross terms in bond order:
+  // the same bits for any thread count.
+  //   fbuf per bond, 2D: [Fx, Fy on b; Tz on a; Tz on b]   3D: [F on b (3); T on a (3); T on b (3)]
   static constexpr int fstride(int dim) { return dim == 2 ? 4 : 9; }
   std::vector<double> fbuf;
   std::vector<char> fail;              // per bond: failure mode found by the kernel (0 none)
-  void prepare_buffers(int dim);       // sizes fbuf/fail, refreshes the per-particle bond lists
-  void gather_forces(Particles& p, int dim);
-  void scatter_forces(Particles& p, int dim, size_t lo, size_t hi) const;  // bonds [lo, hi)
+  void prepare_buffers(int dim, const par::Chunks& ch);
+  const size_t* chunk_bounds() const { return cbounds_.data(); }
+  void scatter_forces(Particles& p, int dim, size_t lo, size_t hi);  // bonds [lo, hi) of one chunk
+  void add_cross(Particles& p, int dim, int chunk) const;
   uint64_t version = 0;                // changes whenever bonds or their indices change
 
   size_t size() const { return tag_a.size(); }

@@ -54,110 +54,21 @@ void NeighborList::restore(const Simulation& sim, Saved s) {
   ++version_;
 }
 
-void NeighborList::gather_forces(Particles& p, int dim) {
-  const size_t n = p.size();
-  if (first.size() != n + 1) return;
-  const size_t np = nbr.size();
-  if (tversion_ != version_ || tfirst_.size() != n + 1) {
-    tfirst_.assign(n + 1, 0);
-    for (size_t q = 0; q < np; ++q) ++tfirst_[nbr[q] + 1];
-    for (size_t j = 0; j < n; ++j) tfirst_[j + 1] += tfirst_[j];
-    tpair_.assign(np, 0);
-    std::vector<int> fill(tfirst_.begin(), tfirst_.end() - 1);
-    for (size_t q = 0; q < np; ++q) tpair_[fill[nbr[q]]++] = static_cast<int>(q);
-    tversion_ = version_;
+par::CrossTerms& NeighborList::cross_terms(int dim, const par::Chunks& ch) {
+  const size_t n = first.empty() ? 0 : first.size() - 1;
+  if (cversion_ != version_ || cdim_ != dim || cK_ != ch.K || cross_.first.size() != n + 1) {
+    std::vector<int> row(nbr.size());
+    for (size_t i = 0; i < n; ++i)
+      for (int q = first[i]; q < first[i + 1]; ++q) row[static_cast<size_t>(q)] = static_cast<int>(i);
+    cross_.build(nbr.size(), n, dim, [&](size_t q) {
+      const int j = nbr[q];
+      return ch.of(static_cast<size_t>(j)) == ch.of(static_cast<size_t>(row[q])) ? -1 : j;
+    });
+    cversion_ = version_;
+    cdim_ = dim;
+    cK_ = ch.K;
   }
-  if (fbuf.size() < np * fstride(dim)) return;  // no contact loop has run on this list
-  const double* fb = fbuf.data();
-  const char* tc = touch.data();
-  // Few contacts among many listed pairs (a bonded specimen before it fails): replaying the serial
-  // scatter over the touching pairs is much cheaper than visiting every pair twice. Both ways give
-  // the same bits (the serial scatter's order, see neighbor.hpp).
-  size_t ntouch = 0;
-  for (size_t q = 0; q < np; ++q) ntouch += tc[q] != 0;
-  const int *fi = first.data(), *nb = nbr.data();
-  double *FX = p.fx.data(), *FY = p.fy.data(), *FZ = p.fz.data();
-  double *TX = p.tx.data(), *TY = p.ty.data(), *TZ = p.tz.data();
-  if (ntouch * 16 < np) {
-    for (size_t i = 0; i < n; ++i) {
-      if (dim == 2) {
-        double sx = 0, sy = 0, st = 0;
-        for (int q = fi[i]; q < fi[i + 1]; ++q) {
-          if (!tc[q]) continue;
-          const int j = nb[q];
-          const double* f = fb + static_cast<size_t>(q) * 4;
-          sx -= f[0]; sy -= f[1]; st += f[2];
-          FX[j] += f[0]; FY[j] += f[1]; TZ[j] += f[3];
-        }
-        FX[i] += sx; FY[i] += sy; TZ[i] += st;
-      } else {
-        double s[6] = {0, 0, 0, 0, 0, 0};
-        for (int q = fi[i]; q < fi[i + 1]; ++q) {
-          if (!tc[q]) continue;
-          const int j = nb[q];
-          const double* f = fb + static_cast<size_t>(q) * 9;
-          s[0] -= f[0]; s[1] -= f[1]; s[2] -= f[2]; s[3] += f[3]; s[4] += f[4]; s[5] += f[5];
-          FX[j] += f[0]; FY[j] += f[1]; FZ[j] += f[2]; TX[j] += f[6]; TY[j] += f[7]; TZ[j] += f[8];
-        }
-        FX[i] += s[0]; FY[i] += s[1]; FZ[i] += s[2]; TX[i] += s[3]; TY[i] += s[4]; TZ[i] += s[5];
-      }
-    }
-    return;
-  }
-  // Per particle i: partner terms of rows before i (pair index < first[i]), then its own row's sum,
-  // then partner terms of later rows; the transposed index lists each particle's pairs in pair order.
-  const int *tf = tfirst_.data(), *tp = tpair_.data();
-  if (dim == 2) {
-#pragma omp parallel for schedule(static)
-    for (long i = 0; i < static_cast<long>(n); ++i) {
-      double ax = FX[i], ay = FY[i], at = TZ[i];
-      int k = tf[i];
-      const int k1 = tf[i + 1], own = fi[i];
-      for (; k < k1 && tp[k] < own; ++k) {
-        const int q = tp[k];
-        if (!tc[q]) continue;
-        const double* f = fb + static_cast<size_t>(q) * 4;
-        ax += f[0]; ay += f[1]; at += f[3];
-      }
-      double sx = 0, sy = 0, st = 0;
-      for (int q = own; q < fi[i + 1]; ++q) {
-        if (!tc[q]) continue;
-        const double* f = fb + static_cast<size_t>(q) * 4;
-        sx -= f[0]; sy -= f[1]; st += f[2];
-      }
-      ax += sx; ay += sy; at += st;
-      for (; k < k1; ++k) {
-        const int q = tp[k];
-        if (!tc[q]) continue;
-        const double* f = fb + static_cast<size_t>(q) * 4;
-        ax += f[0]; ay += f[1]; at += f[3];
-      }
-      FX[i] = ax; FY[i] = ay; TZ[i] = at;
-    }
-  } else {
-#pragma omp parallel for schedule(static)
-    for (long i = 0; i < static_cast<long>(n); ++i) {
-      double a[6] = {FX[i], FY[i], FZ[i], TX[i], TY[i], TZ[i]};
-      int k = tf[i];
-      const int k1 = tf[i + 1], own = fi[i];
-      auto partner = [&](int q) {
-        const double* f = fb + static_cast<size_t>(q) * 9;
-        a[0] += f[0]; a[1] += f[1]; a[2] += f[2]; a[3] += f[6]; a[4] += f[7]; a[5] += f[8];
-      };
-      for (; k < k1 && tp[k] < own; ++k)
-        if (tc[tp[k]]) partner(tp[k]);
-      double s[6] = {0, 0, 0, 0, 0, 0};
-      for (int q = own; q < fi[i + 1]; ++q) {
-        if (!tc[q]) continue;
-        const double* f = fb + static_cast<size_t>(q) * 9;
-        s[0] -= f[0]; s[1] -= f[1]; s[2] -= f[2]; s[3] += f[3]; s[4] += f[4]; s[5] += f[5];
-      }
-      for (int c = 0; c < 6; ++c) a[c] += s[c];
-      for (; k < k1; ++k)
-        if (tc[tp[k]]) partner(tp[k]);
-      FX[i] = a[0]; FY[i] = a[1]; FZ[i] = a[2]; TX[i] = a[3]; TY[i] = a[4]; TZ[i] = a[5];
-    }
-  }
+  return cross_;
 }
 
 bool NeighborList::needs_build(const Simulation& sim) const {

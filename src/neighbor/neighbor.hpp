@@ -7,6 +7,8 @@
 #include <cstdint>
 #include <vector>
 
+#include "core/chunks.hpp"
+
 namespace cleave {
 
 class Simulation;
@@ -25,18 +27,12 @@ class NeighborList {
 
   int64_t nbuilds = 0;
 
-  // Deterministic contact forces. The reference order is the serial scatter: rows in index order;
-  // row i sums its own pairs' forces into a local accumulator that starts at 0 and is added to
-  // particle i at the row's end, while each partner j receives its pair's force at once. On one
-  // thread the pair loop does exactly that. On more, it writes each touching pair's force and
-  // torques into `fbuf` (2D [F on j (2); Tz on i; Tz on j], 3D [F on j (3); T on i (3); T on j (3)])
-  // and gather_forces() replays, per particle and in parallel, the same additions in the same order
-  // (partner terms from earlier rows, its own row's sum, partner terms from later rows; a transposed
-  // index). The result is the same bits for any number of threads.
-  static constexpr int fstride(int dim) { return dim == 2 ? 4 : 9; }
-  std::vector<double> fbuf;
+  // Deterministic contact forces (core/chunks.hpp): a pair is owned by its row's chunk; its force
+  // and torques go straight to both particles when the partner is in the same chunk, else the
+  // partner's terms go to its cross slot and are added after all chunks (in pair order).
+  // cross_terms() builds the slots for the current list (once per build).
+  par::CrossTerms& cross_terms(int dim, const par::Chunks& ch);
   std::vector<double> scratch;  // block sums of the pair loop (core/parallel.hpp)
-  void gather_forces(Particles& p, int dim);
   size_t npairs() const { return nbr.size(); }
   bool needs_build(const Simulation& sim) const;
   void build(Simulation& sim);
@@ -65,8 +61,9 @@ class NeighborList {
  private:
   void spatial_sort(Simulation& sim, double cell);
   bool valid_ = false;
-  uint64_t version_ = 0, tversion_ = ~0ull;  // list changes / transposed index built for
-  std::vector<int> tfirst_, tpair_;          // pairs q with nbr[q] == j: tpair_[tfirst_[j] .. tfirst_[j+1])
+  uint64_t version_ = 0, cversion_ = ~0ull;  // list changes / cross slots built for
+  int cdim_ = 0, cK_ = 0;
+  par::CrossTerms cross_;
   std::vector<double> xh_, yh_, zh_;  // positions at the last build
   std::vector<int> cell_head_, cell_next_;
   std::vector<int64_t> old_tags_, old_jtags_;  // tags of the rows and partners at the last build

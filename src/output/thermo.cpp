@@ -159,6 +159,22 @@ void Thermo::footer(Simulation& sim, double seconds, int64_t nsteps) {
   if (seconds > 0 && nsteps > 0)
     sim.message(fmt::format("Performance: {:.4g} steps/s, {:.4g} particle-steps/s\n", nsteps / seconds,
                             nsteps * static_cast<double>(sim.particles.size()) / seconds));
+  if (!(seconds > 0)) return;
+  // LAMMPS's "MPI task timing breakdown", one process: wall seconds per section. Modify holds the
+  // fixes (integration, walls, halt); Other is whatever the sections do not cover.
+  const auto& t = sim.timers;
+  double other = seconds - (t.pair + t.bond + t.neigh + t.modify + t.output);
+  std::string s = "Section |  time (s)  | %total\n--------------------------------\n";
+  auto line = [&](const char* name, double v) {
+    s += fmt::format("{:<7} | {:<10.5g} | {:6.2f}\n", name, v, 100 * v / seconds);
+  };
+  line("Pair", t.pair);
+  line("Bond", t.bond);
+  line("Neigh", t.neigh);
+  line("Modify", t.modify);
+  line("Output", t.output);
+  line("Other", other > 0 ? other : 0);
+  sim.message(s);
 }
 
 }  // namespace cleave

@@ -25,6 +25,7 @@
 //     displacement. They never break and count in nbond (crack_closure effect: the concave start).
 //   rate C eps0: strengths scale by 1 + C ln(max(1, |dUn/dt| / (L eps0))), L = R_a + R_b, the bond's
 //     normal strain rate (rate_dependence effect: stronger at faster loading).
+#include <algorithm>
 #include <bit>
 #include <cmath>
 #include <numbers>
@@ -33,7 +34,7 @@
 #include <fmt/format.h>
 
 #include "bond/bond_util.hpp"
-#include "core/parallel.hpp"
+#include "core/chunks.hpp"
 
 namespace cleave {
 namespace {
@@ -330,14 +331,14 @@ class BondParallel : public BondStyle {
     if (P.pery) dy = P.dom->min_image(1, dy);
     const double Ra = P.r[a], Rb = P.r[b];
     const double dist = std::sqrt(dx * dx + dy * dy);
-    double nx = 1, ny = 0;
-    if (dist > 0) { const double inv = 1.0 / dist; nx = dx * inv; ny = dy * inv; }
-    const double la = 0.5 * (Ra - Rb + dist);  // ra = la n, rb = (la - dist) n
     // Mid-step geometry and the relative velocity of the contact points (bond_util.hpp).
     const double dvx = P.vx[b] - P.vx[a], dvy = P.vy[b] - P.vy[a];
     const double hd = 0.5 * dt;
     const double mx = dx - hd * dvx, my = dy - hd * dvy;
     const double lm = std::sqrt(mx * mx + my * my);
+    double nx = 1, ny = 0;
+    if (dist > 0) { const double inv = 1.0 / dist; nx = dx * inv; ny = dy * inv; }
+    const double la = 0.5 * (Ra - Rb + dist);  // ra = la n, rb = (la - dist) n
     double nmx = nx, nmy = ny;
     if (lm > 0) { const double inv = 1.0 / lm; nmx = mx * inv; nmy = my * inv; }
     const double lam = 0.5 * (Ra - Rb + lm);
@@ -357,6 +358,7 @@ class BondParallel : public BondStyle {
     }
     double Fn = s[FN], Mz = s[MBZ];
     double Fsx = s[FSX], Fsy = s[FSY];
+    double fs_step = 0;
     const double tx = -ny, ty = nx;
     if (dt != 0) {
       double n0x = s[NX], n0y = s[NY];
@@ -367,16 +369,19 @@ class BondParallel : public BondStyle {
       const double inc_t = dt * (vrx * tx + vry * ty) - dun * (nmx * tx + nmy * ty);
       const double fs = fs0 - s[KS] * s[AREA] * inc_t;
       Fsx = fs * tx; Fsy = fs * ty;
+      fs_step = fs;
       Fn += ka * dun;
       Mz -= s[KN] * s[INER] * dt * (P.wz[b] - P.wz[a]);
     }
     s[FN] = Fn; s[FSX] = Fsx; s[FSY] = Fsy; s[MBZ] = Mz;  // (the 3D slots stay 0 in 2D)
     s[NX] = nx; s[NY] = ny;
 
-    const double invA = 1.0 / s[AREA];
+    // As in block_2d: one division for 1/A and R/I, |Fs| = |fs| after a step.
+    const double rAI = 1.0 / (s[AREA] * s[INER]);
+    const double invA = s[INER] * rAI, RoI = s[RAD] * s[AREA] * rAI;
     const double sig_n = Fn * invA;
-    const double sigma = sig_n + beta_ * std::abs(Mz) * s[RAD] / s[INER];
-    const double tau = std::sqrt(Fsx * Fsx + Fsy * Fsy) * invA;
+    const double sigma = sig_n + beta_ * std::abs(Mz) * RoI;
+    const double tau = (dt != 0 ? std::abs(fs_step) : std::sqrt(Fsx * Fsx + Fsy * Fsy)) * invA;
     double gain = 1.0;
     if (rate_c_ > 0 && dt != 0) {
       const double rate = std::abs(vrn) / s[LEN];
@@ -465,13 +470,15 @@ class BondParallel : public BondStyle {
       const double dx = X[b] - X[a], dy = Y[b] - Y[a];
       const double Ra = R[a], Rb = R[b];
       const double dist = std::sqrt(dx * dx + dy * dy);
-      const double inv = 1.0 / dist;  // (divisions are unconditional: a branch would stop the vectoriser)
-      const double nx = sel(dist > 0, dx * inv, 1.0), ny = sel(dist > 0, dy * inv, 0.0);
-      const double la = 0.5 * (Ra - Rb + dist);
       const double dvx = VX[b] - VX[a], dvy = VY[b] - VY[a];
       const double mx = dx - hd * dvx, my = dy - hd * dvy;
       const double lm = std::sqrt(mx * mx + my * my);
-      const double invm = 1.0 / lm;
+      // (Divisions are unconditional: a branch would stop the vectoriser. 1/dist is its own
+      // division, so that the set-up evaluation of a restarted run, where lm = dist, finds the
+      // very same normal.)
+      const double inv = 1.0 / dist, invm = 1.0 / lm;
+      const double nx = sel(dist > 0, dx * inv, 1.0), ny = sel(dist > 0, dy * inv, 0.0);
+      const double la = 0.5 * (Ra - Rb + dist);
       const double nmx = sel(lm > 0, mx * invm, nx), nmy = sel(lm > 0, my * invm, ny);
       const double lam = 0.5 * (Ra - Rb + lm);
       const double W = WZ[b] * (lam - lm) - WZ[a] * lam;
@@ -501,10 +508,13 @@ class BondParallel : public BondStyle {
       const double Fn = s[FN] + ka * dun;
       const double Mz = s[MBZ] - kn * s[INER] * dt * (WZ[b] - WZ[a]);
 
-      const double invA = 1.0 / A;
+      // One division for 1/A and R/I; in a step the shear force is fs t with |t| = 1, so |Fs| = |fs|
+      // (the square root only at the set-up evaluation, which keeps the stored force).
+      const double rAI = 1.0 / (A * s[INER]);
+      const double invA = s[INER] * rAI, RoI = s[RAD] * A * rAI;
       const double sig_n = Fn * invA;
-      const double sigma = sig_n + beta * std::abs(Mz) * s[RAD] / s[INER];
-      const double tau = std::sqrt(Fsx * Fsx + Fsy * Fsy) * invA;
+      const double sigma = sig_n + beta * std::abs(Mz) * RoI;
+      const double tau = sel(upd, std::abs(fs), std::sqrt(Fsx0 * Fsx0 + Fsy0 * Fsy0)) * invA;
       // tension first, then shear (CrackMode: 1 tensile, 2 shear)
       const bool ten = sigma >= s[SIGC], shr = tau >= s[TAUC] - sig_n * tan_phi;
       const bool skip = open | gone;
@@ -542,17 +552,17 @@ class BondParallel : public BondStyle {
     return stored;
   }
 
-  // Bonds are independent within a step: the loop runs on all threads in fixed blocks, writing
-  // per-bond results; the stored energy and the failure count are summed in block order, failures
-  // are then handled. Particle forces are added in bond order: on one thread each block is
-  // scattered while it is still in cache, on more they are gathered per particle afterwards
-  // (BondStore; the same bits either way and for any thread count).
+  // Bonds are independent within a step: the loop runs by ownership chunks (core/chunks.hpp) in
+  // fixed blocks, writing per-bond results; the stored energy and the failure count are summed in
+  // block order, failures are then handled. Each block's forces are scattered while it is still in
+  // cache (BondStore::scatter_forces; the same bits for any thread count).
   template <int D>
   void kernel(Simulation& sim, bool update) {
     auto& B = sim.bonds;
     const double dt = update ? sim.dt : 0.0;
     const size_t nb = B.size();
-    B.prepare_buffers(D);
+    const par::Chunks chunks(sim.particles.size(), sim.chunks);
+    B.prepare_buffers(D, chunks);
     if (ebuf_.size() != nb) ebuf_.assign(nb, 0.0);
     const bool tally = sim.energy.tally;
     constexpr int st = BondStore::fstride(D);
@@ -562,20 +572,20 @@ class BondParallel : public BondStyle {
     double* eb = ebuf_.data();
     double sums[2] = {0, 0};  // stored energy (when tallying), failures
     const bool simd2d = D == 2 && !sim.domain.periodic[0] && !sim.domain.periodic[1] && rate_c_ == 0;
-    const bool direct = par::max_threads() == 1;
     Particles& parts = sim.particles;
+    auto cross = [&](int c) { B.add_cross(parts, D, c); };
     if (simd2d) {
       const auto& p = sim.particles;
       const Block2D blk{p.x.data(), p.y.data(), p.vx.data(), p.vy.data(), p.wz.data(), p.radius.data(),
                         B.ia.data(), B.ib.data(), broken, B.state.data(), fb, fail, eb};
       const double beta = beta_;
-      par::block_reduce<2>(nb, scratch_, [&](size_t lo, size_t hi, double* sm) {
+      par::chunk_reduce<2>(chunks, B.chunk_bounds(), scratch_, [&](size_t lo, size_t hi, double* sm) {
         int nf = 0;
         sm[0] += tally ? block_2d<true>(blk, lo, hi, dt, beta, tan_phi_, nf)
                        : block_2d<false>(blk, lo, hi, dt, beta, tan_phi_, nf);
         sm[1] += nf;
-        if (direct) B.scatter_forces(parts, D, lo, hi);
-      }, sums);
+        B.scatter_forces(parts, D, lo, hi);
+      }, cross, sums);
       if (sums[1] > 0)  // the failed bonds' released energy, then their loads are cleared
         for (size_t k = 0; k < nb; ++k)
           if (fail[k]) {
@@ -587,7 +597,7 @@ class BondParallel : public BondStyle {
       const auto& p = sim.particles;
       const Plane P{p.x.data(), p.y.data(), p.vx.data(), p.vy.data(), p.wz.data(), p.radius.data(),
                     B.ia.data(), B.ib.data(), sim.domain.periodic[0], sim.domain.periodic[1], &sim.domain};
-      par::block_reduce<2>(nb, scratch_, [&](size_t lo, size_t hi, double* sm) {
+      par::chunk_reduce<2>(chunks, B.chunk_bounds(), scratch_, [&](size_t lo, size_t hi, double* sm) {
         for (size_t k = lo; k < hi; ++k) {
           double* f = fb + k * st;
           fail[k] = 0;
@@ -602,10 +612,10 @@ class BondParallel : public BondStyle {
             sm[0] += e;
           }
         }
-        if (direct) B.scatter_forces(parts, D, lo, hi);
-      }, sums);
+        B.scatter_forces(parts, D, lo, hi);
+      }, cross, sums);
     } else {
-      par::block_reduce<2>(nb, scratch_, [&](size_t lo, size_t hi, double* sm) {
+      par::chunk_reduce<2>(chunks, B.chunk_bounds(), scratch_, [&](size_t lo, size_t hi, double* sm) {
         for (size_t k = lo; k < hi; ++k) {
           double* f = fb + k * st;
           fail[k] = 0;
@@ -620,14 +630,13 @@ class BondParallel : public BondStyle {
             sm[0] += e;
           }
         }
-        if (direct) B.scatter_forces(parts, D, lo, hi);
-      }, sums);
+        B.scatter_forces(parts, D, lo, hi);
+      }, cross, sums);
     }
     if (sums[1] > 0)
       for (size_t k = 0; k < nb; ++k)
         if (fail[k]) sim.break_bond(k, static_cast<CrackMode>(fail[k]), eb[k], B.st(k)[RAD]);
     if (tally) sim.energy.bond_strain += sums[0];
-    if (!direct) B.gather_forces(sim.particles, D);
   }
 
   std::vector<double> scratch_;

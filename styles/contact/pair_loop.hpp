@@ -29,9 +29,10 @@
 
 #include <fmt/format.h>
 
+#include <array>
 #include <atomic>
 
-#include "core/parallel.hpp"
+#include "core/chunks.hpp"
 #include "core/simulation.hpp"
 
 namespace cleave::contact {
@@ -74,23 +75,26 @@ void pair_loop(Simulation& sim, const Kernel& law) {
   double* hist = nl.hist.data();
   char* touch = nl.touch.data();
 
-  // Rows run on all threads in fixed blocks and the energies are summed in block order. On one
-  // thread the forces are scattered straight to the particles in the reference order
-  // (neighbor.hpp); on more, each touching pair's force and torques go to the pair buffer and
-  // NeighborList::gather_forces replays that order per particle: the same bits for any thread count.
+  // Rows run by ownership chunks (core/chunks.hpp), the energies summed in block order. Each pair's
+  // force goes straight to row i and, when j is in i's chunk, to j; otherwise j's terms go to the
+  // pair's cross slot, added after all chunks. The same bits for any thread count.
   constexpr int S = D2 ? 4 : 9;
-  const bool direct = par::max_threads() == 1;
-  if (!direct && nl.fbuf.size() != nl.nbr.size() * S) nl.fbuf.assign(nl.nbr.size() * S, 0.0);
-  double* fbuf = nl.fbuf.data();
+  constexpr int XS = par::CrossTerms::stride(D2 ? 2 : 3);
+  const par::Chunks chunks(n, sim.chunks);
+  par::CrossTerms& cross = nl.cross_terms(D2 ? 2 : 3, chunks);
+  const int* xslot = cross.slot.data();
+  double* xbuf = cross.buf.data();
+  std::array<size_t, par::kMaxChunks + 1> rows{};
+  for (int c = 0; c <= chunks.K; ++c) rows[static_cast<size_t>(c)] = chunks.lo(c);
   double *FX = p.fx.data(), *FY = p.fy.data(), *FZ = p.fz.data();
   double *TX = p.tx.data(), *TY = p.ty.data(), *TZ = p.tz.data();
   std::atomic<bool> coincident{false};
   double esum[3] = {0, 0, 0};  // slip, damping, strain
-  par::block_reduce<3>(n, nl.scratch, [&](size_t lo, size_t hi, double* es) {
+  par::chunk_reduce<3>(chunks, rows.data(), nl.scratch, [&](size_t lo, size_t hi, double* es) {
   double e_slip = 0, e_damp = 0, e_strain = 0;
   for (size_t i = lo; i < hi; ++i) {
     const double xi = X[i], yi = Y[i], zi = D2 ? 0.0 : Z[i], ri = R[i];
-    double own[6] = {0, 0, 0, 0, 0, 0};  // direct mode: row i's own sum (F; T)
+    double own[6] = {0, 0, 0, 0, 0, 0};  // row i's own sum (F; T), added at the row's end
     for (int q = first[i]; q < first[i + 1]; ++q) {
       const int j = nbr[q];
       const double dx = dom.min_image(0, X[j] - xi), dy = dom.min_image(1, Y[j] - yi),
@@ -176,12 +180,11 @@ void pair_loop(Simulation& sim, const Kernel& law) {
       h[0] = sx; h[1] = sy;
       if (!D2) h[2] = sz;
 
-      // Forces and torques (into the pair buffer: force on j, torques on i and on j).
+      // Forces and torques: force on j, torques on i and on j.
       const double fnt = L.fn + fd;
       const double Fx = fnt * nx + sx, Fy = fnt * ny + sy;
       [[maybe_unused]] const double Fz = fnt * nz + sz;
-      double fl[S];
-      double* fo = direct ? fl : fbuf + static_cast<size_t>(q) * S;
+      double fo[S];
       // n x Fs
       const double mz = nx * sy - ny * sx;
       if constexpr (D2) {
@@ -233,25 +236,33 @@ void pair_loop(Simulation& sim, const Kernel& law) {
         }
         if (tally && kr > 0.0) e_strain += 0.5 * (mx * mx + my * my + mz * mz) / kr;
       }
-      if (direct) {
-        if constexpr (D2) {
-          own[0] -= fo[0]; own[1] -= fo[1]; own[5] += fo[2];
+      const int xs = xslot[q];
+      if constexpr (D2) {
+        own[0] -= fo[0]; own[1] -= fo[1]; own[5] += fo[2];
+        if (xs < 0) {
           FX[j] += fo[0]; FY[j] += fo[1]; TZ[j] += fo[3];
         } else {
-          own[0] -= fo[0]; own[1] -= fo[1]; own[2] -= fo[2];
-          own[3] += fo[3]; own[4] += fo[4]; own[5] += fo[5];
+          double* t = xbuf + static_cast<size_t>(xs) * XS;
+          t[0] = fo[0]; t[1] = fo[1]; t[2] = fo[3];
+        }
+      } else {
+        own[0] -= fo[0]; own[1] -= fo[1]; own[2] -= fo[2];
+        own[3] += fo[3]; own[4] += fo[4]; own[5] += fo[5];
+        if (xs < 0) {
           FX[j] += fo[0]; FY[j] += fo[1]; FZ[j] += fo[2];
           TX[j] += fo[6]; TY[j] += fo[7]; TZ[j] += fo[8];
+        } else {
+          double* t = xbuf + static_cast<size_t>(xs) * XS;
+          t[0] = fo[0]; t[1] = fo[1]; t[2] = fo[2]; t[3] = fo[6]; t[4] = fo[7]; t[5] = fo[8];
         }
       }
     }
-    if (direct) {
-      FX[i] += own[0]; FY[i] += own[1]; TZ[i] += own[5];
-      if constexpr (!D2) { FZ[i] += own[2]; TX[i] += own[3]; TY[i] += own[4]; }
-    }
+    FX[i] += own[0]; FY[i] += own[1]; TZ[i] += own[5];
+    if constexpr (!D2) { FZ[i] += own[2]; TX[i] += own[3]; TY[i] += own[4]; }
   }
   es[0] += e_slip; es[1] += e_damp; es[2] += e_strain;
-  }, esum);
+  }, [&](int c) { cross.add(p, D2 ? 2 : 3, rows[static_cast<size_t>(c)], rows[static_cast<size_t>(c) + 1], touch); },
+  esum);
   if (coincident) {
     for (size_t i = 0; i < n; ++i)
       for (int q = first[i]; q < first[i + 1]; ++q) {
@@ -266,7 +277,6 @@ void pair_loop(Simulation& sim, const Kernel& law) {
   sim.energy.slip += esum[0];
   sim.energy.damping += esum[1];
   if (tally) sim.energy.contact_strain += esum[2];
-  if (!direct) nl.gather_forces(p, D2 ? 2 : 3);
 }
 
 // Dispatches on the dimension.

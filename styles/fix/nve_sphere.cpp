@@ -127,10 +127,10 @@ class FixNVESphere : public Fix {
         const double vx = A.vx[i] + im * fx, vy = A.vy[i] + im * fy, wz = A.wz[i] + ii * tz;
         A.vx[i] = vx; A.vy[i] = vy; A.wz[i] = wz;
         double vz = 0, wx = 0, wy = 0;
-        if constexpr (!D2) {
+        if constexpr (!D2) {  // (in 2D they stay 0: no stores)
           vz = A.vz[i] + im * fz; wx = A.wx[i] + ii * tx; wy = A.wy[i] + ii * ty;
+          A.vz[i] = vz; A.wx[i] = wx; A.wy[i] = wy;
         }
-        A.vz[i] = vz; A.wx[i] = wx; A.wy[i] = wy;
         if (g) {
           double w = g[0] * vx + g[1] * vy + g[5] * wz;
           if (!D2) w += g[2] * vz + g[3] * wx + g[4] * wy;
@@ -153,6 +153,7 @@ class FixNVESphere : public Fix {
     double* __restrict fd = damped_ ? p.add_peratom(name_, 6).data() : nullptr;
     const Arrays A(p);
     const double alpha = alpha_, gamma = gamma_;
+    const bool viscous = gamma != 0.0;  // (else mass and inertia are not read: less memory traffic)
     double edamp = 0;
     par::block_reduce<1>(p.size(), scratch_, [&](size_t lo, size_t hi, double* e) {
       double ed = 0;
@@ -168,7 +169,7 @@ class FixNVESphere : public Fix {
         double vz = D2 ? 0.0 : A.vz[i], wx = D2 ? 0.0 : A.wx[i], wy = D2 ? 0.0 : A.wy[i];
         if (fd) {  // new damping forces from these forces and the half-step velocities, then their work
           double* g = fd + 6 * i;
-          const double gm = gamma * A.mass[i], gi = gamma * A.inertia[i];
+          const double gm = viscous ? gamma * A.mass[i] : 0.0, gi = viscous ? gamma * A.inertia[i] : 0.0;
           const double g0 = damp(alpha, gm, fx, vx), g1 = damp(alpha, gm, fy, vy), g5 = damp(alpha, gi, tz, wz);
           double g2 = 0, g3 = 0, g4 = 0;
           if constexpr (!D2) {
@@ -176,7 +177,8 @@ class FixNVESphere : public Fix {
             g3 = damp(alpha, gi, tx, wx);
             g4 = damp(alpha, gi, ty, wy);
           }
-          g[0] = g0; g[1] = g1; g[2] = g2; g[3] = g3; g[4] = g4; g[5] = g5;
+          g[0] = g0; g[1] = g1; g[5] = g5;
+          if constexpr (!D2) { g[2] = g2; g[3] = g3; g[4] = g4; }  // (0 in 2D since set-up)
           double w = g0 * vx + g1 * vy + g5 * wz;
           if (!D2) w += g2 * vz + g3 * wx + g4 * wy;
           ed -= dth * w;

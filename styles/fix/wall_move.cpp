@@ -23,10 +23,12 @@
 // particles) goes to energy.boundary, slip to energy.slip, and at tally steps the springs'
 // 0.5 Fn^2/kn + 0.5 |Fs|^2/ks to energy.wall_strain.
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 
 #include <fmt/format.h>
 
+#include "core/parallel.hpp"
 #include "core/simulation.hpp"
 #include "fix/fix_util.hpp"
 
@@ -90,19 +92,31 @@ class FixWallMove : public Fix {
     const double* X[3] = {p.x.data(), p.y.data(), p.z.data()};
     double n[3] = {0, 0, 0};
     n[axis_] = sign_;
-    double F[3] = {0, 0, 0};  // total force of the wall on the particles
+    // Blocks of particles on all threads (each particle's force is its own); the wall force and the
+    // energies are summed in block order (core/parallel.hpp): the same bits for any thread count.
+    // A particle's wall law is filled at its first contact; a wall without a normal stiffness is
+    // reported after the loop (no exception may leave a thread).
+    std::atomic<bool> no_kn{false};
+    double sums[5] = {0, 0, 0, 0, 0};  // F (force of the wall on the particles), slip, strain
+    const int ax = axis_;
+    const double sg = sign_, pos = pos_;
+    par::block_reduce<5>(p.size(), scratch_, [&](size_t lo, size_t hi, double* out) {
+    double F[3] = {0, 0, 0};
     double e_slip = 0, e_strain = 0;
-    for (size_t i = 0; i < p.size(); ++i) {
+    for (size_t i = lo; i < hi; ++i) {
       if (!(p.mask[i] & groupbit)) continue;
       double* h = hist + 3 * i;
       const double r = p.radius[i];
-      const double delta = r - sign_ * (X[axis_][i] - pos_);
+      const double delta = r - sg * (X[ax][i] - pos);
       if (delta <= 0.0) {
-        h[0] = h[1] = h[2] = 0.0;
+        if (h[0] != 0.0 || h[1] != 0.0 || h[2] != 0.0) h[0] = h[1] = h[2] = 0.0;  // (no store when clear)
         continue;
       }
       double* L = law + 3 * i;
-      if (L[0] == 0.0) fill_law(sim, r, L);
+      if (L[0] == 0.0 && !fill_law(sim, r, L)) {
+        no_kn = true;
+        continue;
+      }
       const double kn = L[0], ks = L[1], mu = L[2];
       const double fn = kn * delta;
       // Velocity of the particle's contact point (at x - r n) relative to the wall surface.
@@ -141,6 +155,13 @@ class FixWallMove : public Fix {
       for (int d = 0; d < 3; ++d) F[d] += f[d];
       if (tally) e_strain += 0.5 * fn * fn / kn + (ks > 0.0 ? 0.5 * (s[0] * s[0] + s[1] * s[1] + s[2] * s[2]) / ks : 0.0);
     }
+    out[0] += F[0]; out[1] += F[1]; out[2] += F[2]; out[3] += e_slip; out[4] += e_strain;
+    }, sums);
+    if (no_kn)
+      throw RuntimeError(fmt::format("fix {} wall_move: the contact style gives no normal stiffness for the wall; "
+                                     "give `kn`", id));
+    const double F[3] = {sums[0], sums[1], sums[2]};
+    const double e_slip = sums[3], e_strain = sums[4];
     if (update) sim.energy.boundary += 0.5 * ((fprev_[0] + F[0]) * v_[0] + (fprev_[1] + F[1]) * v_[1] +
                                               (fprev_[2] + F[2]) * v_[2]) * dt;
     for (int d = 0; d < 3; ++d) fprev_[d] = F[d];
@@ -169,17 +190,19 @@ class FixWallMove : public Fix {
   }
 
  private:
-  void fill_law(const Simulation& sim, double r, double* L) const {
+  // False when the wall would have no normal stiffness.
+  bool fill_law(const Simulation& sim, double r, double* L) const {
     WallLaw w{};
     if (sim.contact && (kn_ < 0 || ks_ < 0 || mu_ < 0)) w = sim.contact->wall_law(r, sim);
     L[0] = kn_ >= 0 ? kn_ : w.kn;
     L[1] = ks_ >= 0 ? ks_ : w.ks;
     L[2] = mu_ >= 0 ? mu_ : w.mu;
-    if (!(L[0] > 0))
-      throw RuntimeError(fmt::format("fix {} wall_move: the contact style gives no normal stiffness for the wall; "
-                                     "give `kn`", id));
+    if (L[0] > 0) return true;
+    L[0] = 0.0;
+    return false;
   }
 
+  std::vector<double> scratch_;
   int axis_ = 0;
   double sign_ = 1.0;  // +1: lo wall (normal +AXIS), -1: hi wall
   double pos_ = 0;

@@ -5,7 +5,9 @@ Usage: /usr/bin/python3 tests/decks/test_threads.py /path/to/build/cleave
 
 Runs small decks that exercise every threaded loop -- the parallel-bond kernel with bonds breaking (2D,
 vectorised path; 3D), the contact pair loop with dashpot and rolling resistance, damping, walls, the
-neighbour rebuilds -- with -threads 1, 2 and 3, thermo at full precision (%.17g) and a final dump, and
+neighbour rebuilds -- with -threads 1, 2 and 3, each deck with a fixed number of ownership chunks
+(`processors * chunks K`, core/chunks.hpp; at these sizes the automatic count would be 1) so that
+pairs and bonds across chunks take the cross-slot path, thermo at full precision (%.17g) and a final dump, and
 requires the logs' thermo rows and the dumps to be identical byte for byte. Prints 'N passed, M failed'
 and exits 1 on failure.
 """
@@ -18,6 +20,7 @@ DECKS = {
     # 2D bonded specimen loaded to failure: bonds break during the run (tensile and shear)
     "bonded_2d": """
 units si
+processors * chunks 5
 dimension 2
 boundary f f p
 region box block -6mm 6mm -11mm 11mm -0.5 0.5
@@ -41,6 +44,7 @@ run 0
     # 3D granular: Hertz contacts, spheres settling on a floor under gravity, with viscous damping
     "granular_3d": """
 units si
+processors * chunks 4
 dimension 3
 boundary f f f
 region box block -30mm 30mm -30mm 30mm -1mm 40mm
@@ -62,6 +66,7 @@ run 0
     # 2D linear contacts with rolling resistance, bonds in 3D-free form: a bonded 3D block too
     "bonded_3d": """
 units si
+processors * chunks 7
 dimension 3
 boundary f f f
 region box block -3mm 3mm -3mm 3mm -5mm 5mm

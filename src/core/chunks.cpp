@@ -1,0 +1,40 @@
+#include "core/chunks.hpp"
+
+#include "particles/particles.hpp"
+
+namespace cleave::par {
+
+void CrossTerms::add(Particles& p, int dim, size_t lo, size_t hi, const char* active) const {
+  const int* fs = first.data();
+  const int* it = item.data();
+  const double* b = buf.data();
+  double *FX = p.fx.data(), *FY = p.fy.data(), *FZ = p.fz.data();
+  double *TX = p.tx.data(), *TY = p.ty.data(), *TZ = p.tz.data();
+  if (dim == 2) {
+    for (size_t j = lo; j < hi; ++j) {
+      const int s0 = fs[j], s1 = fs[j + 1];
+      if (s0 == s1) continue;
+      double fx = FX[j], fy = FY[j], tz = TZ[j];
+      for (int s = s0; s < s1; ++s) {
+        if (active && !active[it[s]]) continue;
+        const double* t = b + static_cast<size_t>(s) * 3;
+        fx += t[0]; fy += t[1]; tz += t[2];
+      }
+      FX[j] = fx; FY[j] = fy; TZ[j] = tz;
+    }
+  } else {
+    for (size_t j = lo; j < hi; ++j) {
+      const int s0 = fs[j], s1 = fs[j + 1];
+      if (s0 == s1) continue;
+      double a[6] = {FX[j], FY[j], FZ[j], TX[j], TY[j], TZ[j]};
+      for (int s = s0; s < s1; ++s) {
+        if (active && !active[it[s]]) continue;
+        const double* t = b + static_cast<size_t>(s) * 6;
+        for (int c = 0; c < 6; ++c) a[c] += t[c];
+      }
+      FX[j] = a[0]; FY[j] = a[1]; FZ[j] = a[2]; TX[j] = a[3]; TY[j] = a[4]; TZ[j] = a[5];
+    }
+  }
+}
+
+}  // namespace cleave::par
