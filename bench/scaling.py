@@ -3,6 +3,7 @@
 disks in 2D and from 10,000 to 1,000,000 spheres in 3D).
 
     /usr/bin/python3 bench/scaling.py [--cleave build/cleave] [--steps 200] [--threads 1] [--only 2d|3d]
+                                      [--work PARTICLE_STEPS] [--repeat N]
 
 Each system is a lattice of touching particles (radius 0.5005 x the nearest-neighbour distance, so
 every nearest-neighbour pair is a contact), linear contacts, local damping, a uniform drift velocity:
@@ -83,6 +84,10 @@ def main():
     ap.add_argument("--steps", type=int, default=200)
     ap.add_argument("--threads", type=int, default=1)
     ap.add_argument("--only", choices=["2d", "3d"])
+    ap.add_argument("--work", type=float, default=0,
+                    help="particle-steps per run at least (more steps for small sizes: a run of a second or "
+                         "two measures the machine's drift, not the engine)")
+    ap.add_argument("--repeat", type=int, default=1, help="runs per size; the median is used")
     a = ap.parse_args()
     cases = []
     if a.only in (None, "2d"):
@@ -92,7 +97,10 @@ def main():
     rows = {}
     print(f"{'dim':>3} {'target N':>9} {'atoms':>9} {'contacts':>9} {'bonds':>9} {'particle-steps/s':>17} {'ns/particle-step':>17}")
     for dim, n in cases:
-        rate, (atoms, nc, nb) = run(a.cleave, dim, n, a.steps, a.threads)
+        steps = max(a.steps, int(a.work / n))
+        runs = [run(a.cleave, dim, n, steps, a.threads) for _ in range(a.repeat)]
+        rate = sorted(r[0] for r in runs)[len(runs) // 2]
+        atoms, nc, nb = runs[-1][1]
         rows.setdefault(dim, []).append(1e9 / rate)
         print(f"{dim:>3} {n:>9} {atoms:>9} {nc:>9} {nb:>9} {rate:>17.3e} {1e9 / rate:>17.1f}", flush=True)
     for dim, ts in rows.items():

@@ -1,8 +1,8 @@
 // Deterministic parallel force accumulation by ownership (used by the contact pair loop and the bond
 // kernels; docs/ARCHITECTURE.md "Threads").
 //
-// The particles [0, n) are cut into K chunks, K a power of two that depends on n alone (never on the
-// thread count). A pair or a bond is owned by the chunk of its first particle (the row of a
+// The particles [0, n) are cut into K chunks, K a power of two that depends on n and the dimension
+// alone (never on the thread count). A pair or a bond is owned by the chunk of its first particle (the row of a
 // neighbour-list pair; the lower index of a bond). Chunks run in parallel, each on one thread:
 //   - the owner's terms are added straight into its particles' forces and torques, in item order;
 //   - when the other particle is in the same chunk, its terms too ("direct");
@@ -28,17 +28,21 @@ class Particles;
 namespace cleave::par {
 
 inline constexpr int kMaxChunks = 64;
-inline constexpr size_t kChunkMin = 4096;  // particles per chunk at least (fewer cross items)
+// Particles per chunk at least. The spatial sort orders cells row by row (z, then y, then x), so a
+// chunk is a slab: in 3D it must hold several cell layers, or most pairs would cross a chunk border.
+inline constexpr size_t kChunkMin2D = 4096, kChunkMin3D = 32768;
 
 // The chunk partition of [0, n): chunk c is [lo(c), lo(c + 1)).
 struct Chunks {
   size_t n = 0;
   int K = 1;
-  // forced > 0: that many chunks (`processors * chunks K`); else a power of two from n alone.
-  explicit Chunks(size_t n_, int forced = 0) : n(n_) {
+  // forced > 0: that many chunks (`processors * chunks K`); else a power of two from n and the
+  // dimension alone.
+  Chunks(size_t n_, int dim, int forced = 0) : n(n_) {
+    const size_t least = dim == 3 ? kChunkMin3D : kChunkMin2D;
     if (forced > 0) K = forced < kMaxChunks ? forced : kMaxChunks;
     else
-      while (K < kMaxChunks && n / (2 * static_cast<size_t>(K)) >= kChunkMin) K *= 2;
+      while (K < kMaxChunks && n / (2 * static_cast<size_t>(K)) >= least) K *= 2;
   }
   size_t lo(int c) const { return n * static_cast<size_t>(c) / static_cast<size_t>(K); }
   int of(size_t i) const {  // the chunk holding index i

@@ -43,7 +43,7 @@ private:
   uint64_t cross_version_ = ~0ull;
   size_t cross_n_ = 0;
   int cross_dim_ = 0;
-  par::Chunks chunks_{0};               // the partition the ranges and slots are for
+  par::Chunks chunks_{0, 2};               // the partition the ranges and slots are for
 
  public:
 

@@ -561,7 +561,7 @@ class BondParallel : public BondStyle {
     auto& B = sim.bonds;
     const double dt = update ? sim.dt : 0.0;
     const size_t nb = B.size();
-    const par::Chunks chunks(sim.particles.size(), sim.chunks);
+    const par::Chunks chunks(sim.particles.size(), D, sim.chunks);
     B.prepare_buffers(D, chunks);
     if (ebuf_.size() != nb) ebuf_.assign(nb, 0.0);
     const bool tally = sim.energy.tally;

@@ -80,7 +80,7 @@ void pair_loop(Simulation& sim, const Kernel& law) {
   // pair's cross slot, added after all chunks. The same bits for any thread count.
   constexpr int S = D2 ? 4 : 9;
   constexpr int XS = par::CrossTerms::stride(D2 ? 2 : 3);
-  const par::Chunks chunks(n, sim.chunks);
+  const par::Chunks chunks(n, D2 ? 2 : 3, sim.chunks);
   par::CrossTerms& cross = nl.cross_terms(D2 ? 2 : 3, chunks);
   const int* xslot = cross.slot.data();
   double* xbuf = cross.buf.data();
