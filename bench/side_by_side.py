@@ -11,7 +11,9 @@
    (create_bonds gap 0.02 mm) with -threads 1 and -threads 2.
 3. Each peer that is installed (or installable with apt-get, time-limited) runs the same data file,
    linear Hooke kn 1e8 / ks 0.5e8 / friction 0.4, walls closing at 0.1 m/s each, dt 5e-9 s, the same
-   step count.  Peers that cannot be run are listed with the reason.
+   step count (LAMMPS and LIGGGHTS granular; Yade bonded with CohFrictMat cohesion on every pair
+   within the gap, bench/peers/yade_bonded.py, whose contact counts are all real interactions,
+   cohesive ones and the walls' included).  Peers that cannot be run are listed with the reason.
 Timing is the engine's own 'Loop time' (run loop only, setup excluded).  Medians over --repeat runs.
 """
 import argparse, os, re, shutil, statistics, subprocess, sys, tempfile, time
@@ -110,6 +112,21 @@ def run_lammps_like(exe, deck, data, steps, wd, nprocs=1):
                 c0=rows[0][2], c1=rows[-1][2], b0=0, b1=0)
 
 
+YADE = re.compile(r"YADE_RESULT particles (\d+) steps (\d+) time ([0-9.eE+-]+) interactions (\d+) (\d+) bonds (\d+) (\d+)")
+
+
+def run_yade(exe, data, steps, wd):
+    """Yade bonded (bench/peers/yade_bonded.py): CohFrictMat cohesion on every pair within the gap."""
+    script = os.path.join(PEERS_DIR, "yade_bonded.py")
+    env = dict(os.environ, OMP_NUM_THREADS="1")
+    rc, out, wall = sh([exe, "-n", "-x", "-j1", script, data, str(steps)], cwd=wd, env=env, timeout=1800)
+    m = YADE.search(out)
+    if rc != 0 or not m:
+        raise RuntimeError(f"{exe} failed (rc {rc}):\n" + out[-2000:])
+    return dict(t=float(m.group(3)), n=int(m.group(1)), steps=int(m.group(2)),
+                c0=int(m.group(4)), c1=int(m.group(5)), b0=int(m.group(6)), b1=int(m.group(7)))
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--steps", type=int, default=300, help="granular steps (contact-rich window)")
@@ -169,10 +186,16 @@ def main():
                 notes.append("liggghts: run failed: " + str(e).splitlines()[-1][:150])
         elif lig:
             notes.append("liggghts: installed, but no deck bench/peers/in.liggghts_granular yet")
-    for p in ("yade", "esys"):
-        if p in peers and ensure(p, not a.no_install, notes):
-            notes.append(f"{p}: installed, but not run: no driver script for this packing yet "
-                         "(bench/peers has none); reported as not measured")
+    if "yade" in peers:
+        yd = ensure("yade", not a.no_install, notes)
+        if yd:
+            try:
+                rep("yade bonded 1 thread", lambda: run_yade(yd, peer_data, bsteps, wd))
+            except (RuntimeError, subprocess.TimeoutExpired) as e:
+                notes.append("yade: run failed: " + str(e).splitlines()[-1][:150])
+    if "esys" in peers and ensure("esys", not a.no_install, notes):
+        notes.append("esys: installed, but not run: no driver script for this packing yet "
+                     "(bench/peers has none); reported as not measured")
 
     med = {k: statistics.median(r["ps"] for r in v) for k, v in results.items()}
     print(f"\n| run | steps | particles | contacts start -> end | bonds start -> end | median particle-steps/s | cleave/peer |")

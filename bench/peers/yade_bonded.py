@@ -1,23 +1,28 @@
-# UNVERIFIED DRAFT (2026-12-13 12:01): one attempt hit a 150 s timeout with no output on the loaded
-# machine (cause not found: data-file loading, collider start-up or the run itself). Not used by side_by_side.py.
 # Yade 2023.02 bonded run for bench/side_by_side.py: yade -n -x -j1 yade_bonded.py DATA STEPS
+# (DATA: the mass-matched LAMMPS data file side_by_side.py writes for the peers).
 # CohFrictMat, cohesion set on every pair within 0.02 mm gap at step 0 (unbreakable), kn ~ 1e8:
 # Ip2_CohFrictMat gives kn = 2 E R1 R2/(R1+R2) -> E = 1e8 / 2.5e-4 m (mean radius) = 4e11 Pa.
+# The walls are FrictMat (Cundall-Strack contacts, no cohesion). Only the Atoms section is read: an
+# earlier draft also took the Velocities section for atoms (19,858 coincident zero-size bodies, which
+# is why it never reached its first step).
 import sys, time
 data, steps = sys.argv[1], int(sys.argv[2])
 mat = O.materials.append(CohFrictMat(young=4e11, poisson=0.5, frictionAngle=atan(0.4), density=2400,
                                      normalCohesion=1e30, shearCohesion=1e30, momentRotationLaw=True))
-lines = open(data).read().split("Atoms")[1].split("\n")
+lines = open(data).read().split("Atoms")[1].split("\n")[1:]
 for l in lines:
     f = l.split()
+    if f and f[0][0].isalpha():   # the next section (Velocities)
+        break
     if len(f) >= 7 and f[0].isdigit():
         d, rho, x, y = float(f[2]), float(f[3]), float(f[4]), float(f[5])
         b = sphere((x, y, 0), d / 2, material=mat)
         b.state.mass = rho * 4.0 / 3.0 * pi * (d / 2) ** 3
         b.state.blockedDOFs = 'zXY'
         O.bodies.append(b)
-top = O.bodies.append(wall((0, 0.05, 0), axis=1, sense=-1, material=mat))
-bot = O.bodies.append(wall((0, -0.05, 0), axis=1, sense=1, material=mat))
+wmat = O.materials.append(FrictMat(young=4e11, poisson=0.5, frictionAngle=atan(0.4), density=2400))
+top = O.bodies.append(wall((0, 0.05, 0), axis=1, sense=-1, material=wmat))
+bot = O.bodies.append(wall((0, -0.05, 0), axis=1, sense=1, material=wmat))
 O.bodies[top].state.vel = (0, -0.1, 0)
 O.bodies[bot].state.vel = (0, 0.1, 0)
 gapf = 1.0 + 0.02e-3 / 0.25e-3

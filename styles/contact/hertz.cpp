@@ -24,7 +24,7 @@ constexpr double kRefOverlap = 0.01;  // reference overlap / R* for linearised s
 struct HertzKernel {
   double estar, gstar, mu;
   double mu_r = 0.0;  // no rolling resistance in this style
-  inline contact::NormalLaw operator()(double ri, double rj, double, double, double delta) const {
+  inline contact::NormalLaw operator()(double ri, double rj, double, double, double delta, double) const {
     const double rstar = ri * rj / (ri + rj);
     const double a = std::sqrt(rstar * delta);
     const double fn = 4.0 / 3.0 * estar * a * delta;

@@ -28,6 +28,7 @@ struct LinearKernel {
   bool d2;
   double thickness;
   double mu_r = 0.0;  // rolling-resistance coefficient (0: off)
+  double inv_kratio = 0.0;  // 1 / kratio (set with kratio)
 
   inline double kn_of(double ri, double rj) const {
     if (!emod_form) return kn;
@@ -36,10 +37,13 @@ struct LinearKernel {
     const double A = d2 ? 2.0 * r * thickness : std::numbers::pi * r * r;
     return A * emod / L;
   }
-  inline double ks_of(double knv) const { return emod_form ? knv / kratio : ks; }
+  inline double ks_of(double knv) const { return emod_form ? knv * inv_kratio : ks; }
 
-  inline contact::NormalLaw operator()(double ri, double rj, double mi, double mj, double delta) const {
-    const double k = kn_of(ri, rj);
+  inline contact::NormalLaw operator()(double ri, double rj, double mi, double mj, double delta,
+                                       double inv_rsum) const {
+    // kn_of with the loop's 1 / (ri + rj): no division per contact.
+    const double r = std::min(ri, rj);
+    const double k = emod_form ? (d2 ? 2.0 * r * thickness : std::numbers::pi * r * r) * emod * inv_rsum : kn;
     double cn = 0.0;
     if (beta > 0.0) {
       const double meff = mi * mj / (mi + mj);
@@ -81,6 +85,7 @@ class ContactLinear : public ContactStyle {
       if (!have_e) a.cmd.fail("linear: `kratio` needs `emod`");
       if (!have_k) a.cmd.fail("linear: `emod` needs `kratio` (kn/ks)");
       k_.emod_form = true;
+      k_.inv_kratio = 1.0 / k_.kratio;
     } else {
       a.cmd.fail("linear: missing stiffness: `kn KN ks KS` or `emod E kratio K`");
     }

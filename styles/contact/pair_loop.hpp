@@ -48,7 +48,8 @@ struct NormalLaw {
 // True during the force computation of Simulation::setup_run (no step has been taken yet).
 inline bool setup_call(const Simulation& sim) { return sim.step == sim.run_start; }
 
-// Kernel requirements: `NormalLaw operator()(ri, rj, mi, mj, delta) const` and a member `mu`.
+// Kernel requirements: `NormalLaw operator()(ri, rj, mi, mj, delta, inv_rsum) const` (inv_rsum =
+// 1 / (ri + rj), from the division the loop shares with 1 / d) and members `mu`, `mu_r`.
 template <bool D2, class Kernel>
 void pair_loop(Simulation& sim, const Kernel& law) {
   auto& p = sim.particles;
@@ -120,10 +121,13 @@ void pair_loop(Simulation& sim, const Kernel& law) {
         touch[q] = 0;
         continue;
       }
-      const double d = std::sqrt(d2), inv = 1.0 / d;
+      // One division for 1/d and 1/(ri + rj) (the loop is bound by the divider; both depend on
+      // positions only, so a restarted run's set-up finds the very same values).
+      const double d = std::sqrt(d2), rinv = 1.0 / (d * rsum);
+      const double inv = rsum * rinv, inv_rsum = d * rinv;
       const double nx = dx * inv, ny = dy * inv, nz = dz * inv;
       const double delta = rsum - d;
-      const NormalLaw L = law(ri, rj, M[i], M[j], delta);
+      const NormalLaw L = law(ri, rj, M[i], M[j], delta, inv_rsum);
 
       if (!touch[q]) {  // a new contact starts with an unloaded shear spring
         for (int k = 0; k < hs; ++k) h[k] = 0.0;
@@ -156,11 +160,17 @@ void pair_loop(Simulation& sim, const Kernel& law) {
       const double s2 = sx * sx + sy * sy + sz * sz;
       const double sn = sx * nx + sy * ny + sz * nz;
       if (s2 > 0.0 && (update || sn * sn > 1e-24 * s2)) {
-        sx -= sn * nx; sy -= sn * ny; sz -= sn * nz;
-        const double p2 = sx * sx + sy * sy + sz * sz;
-        if (p2 > 0.0) {
-          const double scale = std::sqrt(s2 / p2);
-          sx *= scale; sy *= scale; sz *= scale;
+        if constexpr (D2) {  // in the plane Fs = fs t, t = (-ny, nx): keep its size and its side
+          const double st = ny * (-sx) + nx * sy;
+          const double fs = st != 0.0 ? std::copysign(std::sqrt(s2), st) : 0.0;
+          sx = -fs * ny; sy = fs * nx;
+        } else {
+          sx -= sn * nx; sy -= sn * ny; sz -= sn * nz;
+          const double p2 = sx * sx + sy * sy + sz * sz;
+          if (p2 > 0.0) {
+            const double scale = std::sqrt(s2 / p2);
+            sx *= scale; sy *= scale; sz *= scale;
+          }
         }
       }
       const double ks = L.ks;
