@@ -26,6 +26,10 @@ if(CLEAVE_OPENMP)
 endif()
 
 set(CLEAVE_WARNINGS -Wall -Wextra -Wno-unused-parameter)
+if(NOT CLEAVE_OPENMP)
+  # The `#pragma omp` lines are the serial code's documentation of what runs in parallel.
+  list(APPEND CLEAVE_WARNINGS -Wno-unknown-pragmas)
+endif()
 if(CLEAVE_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
