@@ -4,8 +4,9 @@
 ucs_flaw via tools/ucs_sweep.py for alpha = 0 and intact: results.csv has the documented columns,
 tensile cracks outnumber shear cracks, the run passed its peak, and the energy balance closes to 1 %
 of the boundary work. brazilian at quick resolution: the run stops at a split (not at the crushing of
-the pole particles), with a tensile strength in a sane range and mostly tensile cracks. Honest scope:
-the dip-angle trend of the paper is NOT asserted here, because the quick resolution does not resolve
+the pole particles), with a tensile strength in a sane range and mostly tensile cracks. The intact
+specimen must be the strongest of the three. Honest scope: the full dip-angle trend of the paper is
+NOT asserted here, because the quick resolution does not resolve
 the 1 mm flaw (see examples/ucs_flaw/README.md).
 Run: /usr/bin/python3 tests/decks/test_examples.py path/to/cleave
 """
@@ -48,6 +49,9 @@ def main():
                 pk = {x["dip_angle_deg"]: float(x["peak_strength_MPa"]) for x in rows}
                 check("peak strength rises from 0 to 90 degrees", pk["0"] < pk["90"], str(pk))
                 check("the intact specimen is stronger than the 0-degree one", pk["intact"] > pk["0"], str(pk))
+                # The flawed specimen closest to intact (flaw along the load) is still weaker: at the
+                # quick resolution 69.6 against 75.0 MPa in results_quick_calibrated.csv.
+                check("the intact specimen is stronger than the 90-degree one", pk["intact"] > pk["90"], str(pk))
             for row in rows:
                 a = row["dip_angle_deg"]
                 check(f"{a}: tensile cracks outnumber shear", int(row["n_tensile"]) > int(row["n_shear"]), str(row))
