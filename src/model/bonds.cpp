@@ -7,6 +7,11 @@
 
 namespace cleave {
 
+uint64_t BondStore::order_key(size_t k) const {
+  const int a = std::min(ia[k], ib[k]), b = std::max(ia[k], ib[k]);
+  return (static_cast<uint64_t>(static_cast<uint32_t>(a)) << 32) | static_cast<uint32_t>(b);
+}
+
 void BondStore::prepare_buffers(int dim, const par::Chunks& ch) {
   const size_t n = ch.n;
   // Sized, not cleared: the style writes every bond's slots (zeros for broken bonds) each step.
@@ -16,11 +21,8 @@ void BondStore::prepare_buffers(int dim, const par::Chunks& ch) {
   // Chunk ranges need the bonds in the order of their lower particle index. Any other order is
   // made the canonical one (sort_by_particles: lower index, then higher), so that the order of the
   // force terms follows from the particle order alone, also after read_restart.
-  auto key = [&](size_t k) {
-    return std::pair(std::min(ia[k], ib[k]), std::max(ia[k], ib[k]));
-  };
   for (size_t k = 1; k < size(); ++k)
-    if (key(k) < key(k - 1)) { sort_by_particles(); break; }
+    if (order_key(k) < order_key(k - 1)) { sort_by_particles(); break; }
   chunks_ = ch;
   cbounds_.assign(static_cast<size_t>(ch.K) + 1, size());
   size_t k = 0;
@@ -122,11 +124,9 @@ void BondStore::sort_by_particles() {
   if (nb < 2) return;
   std::vector<int> ord(nb);
   std::iota(ord.begin(), ord.end(), 0);
-  auto key = [&](int k) {
-    const int a = std::min(ia[k], ib[k]), b = std::max(ia[k], ib[k]);
-    return (static_cast<uint64_t>(static_cast<uint32_t>(a)) << 32) | static_cast<uint32_t>(b);
-  };
-  std::stable_sort(ord.begin(), ord.end(), [&](int x, int y) { return key(x) < key(y); });
+  std::stable_sort(ord.begin(), ord.end(), [&](int x, int y) {
+    return order_key(static_cast<size_t>(x)) < order_key(static_cast<size_t>(y));
+  });
   bool identity = true;
   for (size_t k = 0; k < nb && identity; ++k) identity = ord[k] == static_cast<int>(k);
   if (identity) return;

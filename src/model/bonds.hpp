@@ -79,6 +79,7 @@ private:
   // bond loop walks the particle arrays forward; called after each spatial sort. Stable: the order
   // follows from the particle order alone, so runs stay reproducible.
   void sort_by_particles();
+  uint64_t order_key(size_t k) const;  // (lower index, higher index) of bond k: the sorted order
   void clear();
 };
 

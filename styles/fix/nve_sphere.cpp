@@ -113,48 +113,32 @@ class FixNVESphere : public Fix {
     const Arrays A(p);
     double edamp = 0;
     par::block_reduce<1>(p.size(), scratch_, [&](size_t lo, size_t hi, double* e) {
-      // Local restrict pointers: through A the compiler reloads every pointer after each store.
-      double* __restrict X_ = A.x;
-      double* __restrict Y_ = A.y;
-      double* __restrict Z_ = A.z;
-      double* __restrict VX_ = A.vx;
-      double* __restrict VY_ = A.vy;
-      double* __restrict VZ_ = A.vz;
-      double* __restrict WX_ = A.wx;
-      double* __restrict WY_ = A.wy;
-      double* __restrict WZ_ = A.wz;
-      const double* __restrict FX_ = A.fx;
-      const double* __restrict FY_ = A.fy;
-      const double* __restrict FZ_ = A.fz;
-      const double* __restrict TX_ = A.tx;
-      const double* __restrict TY_ = A.ty;
-      const double* __restrict TZ_ = A.tz;
       double ed = 0;
       for (size_t i = lo; i < hi; ++i) {
         const double im = inv[2 * i], ii = inv[2 * i + 1];
         if (im == 0.0) continue;
-        double fx = FX_[i], fy = FY_[i], tz = TZ_[i];
-        double fz = D2 ? 0.0 : FZ_[i], tx = D2 ? 0.0 : TX_[i], ty = D2 ? 0.0 : TY_[i];
+        double fx = A.fx[i], fy = A.fy[i], tz = A.tz[i];
+        double fz = D2 ? 0.0 : A.fz[i], tx = D2 ? 0.0 : A.tx[i], ty = D2 ? 0.0 : A.ty[i];
         const double* g = fd ? fd + 6 * i : nullptr;
         if (g) {
           fx += g[0]; fy += g[1]; tz += g[5];
           if (!D2) { fz += g[2]; tx += g[3]; ty += g[4]; }
         }
-        const double vx = VX_[i] + im * fx, vy = VY_[i] + im * fy, wz = WZ_[i] + ii * tz;
-        VX_[i] = vx; VY_[i] = vy; WZ_[i] = wz;
+        const double vx = A.vx[i] + im * fx, vy = A.vy[i] + im * fy, wz = A.wz[i] + ii * tz;
+        A.vx[i] = vx; A.vy[i] = vy; A.wz[i] = wz;
         double vz = 0, wx = 0, wy = 0;
         if constexpr (!D2) {  // (in 2D they stay 0: no stores)
-          vz = VZ_[i] + im * fz; wx = WX_[i] + ii * tx; wy = WY_[i] + ii * ty;
-          VZ_[i] = vz; WX_[i] = wx; WY_[i] = wy;
+          vz = A.vz[i] + im * fz; wx = A.wx[i] + ii * tx; wy = A.wy[i] + ii * ty;
+          A.vz[i] = vz; A.wx[i] = wx; A.wy[i] = wy;
         }
         if (g) {
           double w = g[0] * vx + g[1] * vy + g[5] * wz;
           if (!D2) w += g[2] * vz + g[3] * wx + g[4] * wy;
           ed -= 0.5 * dt * w;
         }
-        X_[i] += dt * vx;
-        Y_[i] += dt * vy;
-        if (!D2) Z_[i] += dt * vz;
+        A.x[i] += dt * vx;
+        A.y[i] += dt * vy;
+        if (!D2) A.z[i] += dt * vz;
       }
       e[0] += ed;
     }, &edamp);
@@ -172,21 +156,6 @@ class FixNVESphere : public Fix {
     const bool viscous = gamma != 0.0;  // (else mass and inertia are not read: less memory traffic)
     double edamp = 0;
     par::block_reduce<1>(p.size(), scratch_, [&](size_t lo, size_t hi, double* e) {
-      // Local restrict pointers: through A the compiler reloads every pointer after each store.
-      double* __restrict VX_ = A.vx;
-      double* __restrict VY_ = A.vy;
-      double* __restrict VZ_ = A.vz;
-      double* __restrict WX_ = A.wx;
-      double* __restrict WY_ = A.wy;
-      double* __restrict WZ_ = A.wz;
-      const double* __restrict FX_ = A.fx;
-      const double* __restrict FY_ = A.fy;
-      const double* __restrict FZ_ = A.fz;
-      const double* __restrict TX_ = A.tx;
-      const double* __restrict TY_ = A.ty;
-      const double* __restrict TZ_ = A.tz;
-      const double* __restrict MASS_ = A.mass;
-      const double* __restrict INERTIA_ = A.inertia;
       double ed = 0;
       for (size_t i = lo; i < hi; ++i) {
         const double im = inv[2 * i], ii = inv[2 * i + 1];
@@ -194,13 +163,13 @@ class FixNVESphere : public Fix {
           if (fd) for (int k = 0; k < 6; ++k) fd[6 * i + k] = 0;
           continue;
         }
-        double fx = FX_[i], fy = FY_[i], tz = TZ_[i];
-        double fz = D2 ? 0.0 : FZ_[i], tx = D2 ? 0.0 : TX_[i], ty = D2 ? 0.0 : TY_[i];
-        double vx = VX_[i], vy = VY_[i], wz = WZ_[i];
-        double vz = D2 ? 0.0 : VZ_[i], wx = D2 ? 0.0 : WX_[i], wy = D2 ? 0.0 : WY_[i];
+        double fx = A.fx[i], fy = A.fy[i], tz = A.tz[i];
+        double fz = D2 ? 0.0 : A.fz[i], tx = D2 ? 0.0 : A.tx[i], ty = D2 ? 0.0 : A.ty[i];
+        double vx = A.vx[i], vy = A.vy[i], wz = A.wz[i];
+        double vz = D2 ? 0.0 : A.vz[i], wx = D2 ? 0.0 : A.wx[i], wy = D2 ? 0.0 : A.wy[i];
         if (fd) {  // new damping forces from these forces and the half-step velocities, then their work
           double* g = fd + 6 * i;
-          const double gm = viscous ? gamma * MASS_[i] : 0.0, gi = viscous ? gamma * INERTIA_[i] : 0.0;
+          const double gm = viscous ? gamma * A.mass[i] : 0.0, gi = viscous ? gamma * A.inertia[i] : 0.0;
           const double g0 = damp(alpha, gm, fx, vx), g1 = damp(alpha, gm, fy, vy), g5 = damp(alpha, gi, tz, wz);
           double g2 = 0, g3 = 0, g4 = 0;
           if constexpr (!D2) {
@@ -216,13 +185,13 @@ class FixNVESphere : public Fix {
           fx += g0; fy += g1; tz += g5;
           if (!D2) { fz += g2; tx += g3; ty += g4; }
         }
-        VX_[i] = vx + im * fx;
-        VY_[i] = vy + im * fy;
-        WZ_[i] = wz + ii * tz;
+        A.vx[i] = vx + im * fx;
+        A.vy[i] = vy + im * fy;
+        A.wz[i] = wz + ii * tz;
         if constexpr (!D2) {
-          VZ_[i] = vz + im * fz;
-          WX_[i] = wx + ii * tx;
-          WY_[i] = wy + ii * ty;
+          A.vz[i] = vz + im * fz;
+          A.wx[i] = wx + ii * tx;
+          A.wy[i] = wy + ii * ty;
         }
       }
       e[0] += ed;
