@@ -20,7 +20,7 @@ namespace cleave {
 
 class Simulation;
 
-constexpr uint32_t kRestartVersion = 1;
+constexpr uint32_t kRestartVersion = 2;  // 2: 2D contact history keeps the signed shear size in slot 2
 
 // Writes PATH.tmp then renames it to PATH, so a crash never leaves a half-written restart file.
 // Throws RuntimeError naming the file.

@@ -376,20 +376,18 @@ class BondParallel : public BondStyle {
     s[FN] = Fn; s[FSX] = Fsx; s[FSY] = Fsy; s[MBZ] = Mz;  // (the 3D slots stay 0 in 2D)
     s[NX] = nx; s[NY] = ny;
 
-    // As in block_2d: one division for 1/A and R/I, |Fs| = |fs| after a step.
-    const double rAI = 1.0 / (s[AREA] * s[INER]);
-    const double invA = s[INER] * rAI, RoI = s[RAD] * s[AREA] * rAI;
-    const double sig_n = Fn * invA;
-    const double sigma = sig_n + beta_ * std::abs(Mz) * RoI;
-    const double tau = (dt != 0 ? std::abs(fs_step) : std::sqrt(Fsx * Fsx + Fsy * Fsy)) * invA;
+    // As in block_2d: the strength tests multiplied through by A and I (no division), |Fs| = |fs|
+    // after a step.
+    const double A = s[AREA], I = s[INER];
+    const double fs_abs = dt != 0 ? std::abs(fs_step) : std::sqrt(Fsx * Fsx + Fsy * Fsy);
     double gain = 1.0;
     if (rate_c_ > 0 && dt != 0) {
       const double rate = std::abs(vrn) / s[LEN];
       if (rate > rate_ref_) gain = 1.0 + rate_c_ * std::log(rate / rate_ref_);
     }
     int mode = 0;
-    if (sigma >= gain * s[SIGC]) mode = static_cast<int>(CrackMode::Tensile);
-    else if (tau >= gain * s[TAUC] - sig_n * tan_phi_) mode = static_cast<int>(CrackMode::Shear);
+    if (Fn * I + beta_ * std::abs(Mz) * s[RAD] * A >= gain * s[SIGC] * A * I) mode = static_cast<int>(CrackMode::Tensile);
+    else if (fs_abs >= gain * s[TAUC] * A - Fn * tan_phi_) mode = static_cast<int>(CrackMode::Shear);
     if (mode) [[unlikely]] {
       e = strain_energy(s, 2);
       clear_loads(s, 2);
@@ -508,15 +506,16 @@ class BondParallel : public BondStyle {
       const double Fn = s[FN] + ka * dun;
       const double Mz = s[MBZ] - kn * s[INER] * dt * (WZ[b] - WZ[a]);
 
-      // One division for 1/A and R/I; in a step the shear force is fs t with |t| = 1, so |Fs| = |fs|
-      // (the square root only at the set-up evaluation, which keeps the stored force).
-      const double rAI = 1.0 / (A * s[INER]);
-      const double invA = s[INER] * rAI, RoI = s[RAD] * A * rAI;
-      const double sig_n = Fn * invA;
-      const double sigma = sig_n + beta * std::abs(Mz) * RoI;
-      const double tau = sel(upd, std::abs(fs), std::sqrt(Fsx0 * Fsx0 + Fsy0 * Fsy0)) * invA;
+      // The strength tests multiplied through by A > 0 and I > 0, so that they need no division:
+      //   sigma = Fn/A + beta |Mz| R/I >= sigma_c   <=>  Fn I + beta |Mz| R A >= sigma_c A I
+      //   tau = |Fs|/A >= tau_c - (Fn/A) tan(phi)  <=>  |Fs| >= tau_c A - Fn tan(phi)
+      // In a step the shear force is fs t with |t| = 1, so |Fs| = |fs| (the square root only at the
+      // set-up evaluation, which keeps the stored force).
+      const double I = s[INER];
+      const double fs_abs = sel(upd, std::abs(fs), std::sqrt(Fsx0 * Fsx0 + Fsy0 * Fsy0));
       // tension first, then shear (CrackMode: 1 tensile, 2 shear)
-      const bool ten = sigma >= s[SIGC], shr = tau >= s[TAUC] - sig_n * tan_phi;
+      const bool ten = Fn * I + beta * std::abs(Mz) * s[RAD] * A >= s[SIGC] * A * I,
+                 shr = fs_abs >= s[TAUC] * A - Fn * tan_phi;
       const bool skip = open | gone;
       const int mode = skip ? 0 : (ten ? 1 : (shr ? 2 : 0));
       // State: a broken bond's loads stay cleared, an open microcrack carries only its closure force.

@@ -10,7 +10,9 @@
 //   ut     = u - (u.n) n                      relative tangential velocity (LAMMPS's vtr, sign flipped)
 //   hist   = [Fs(3), fd_prev]: Fs is the shear force ON j (on i: -Fs), PFC/LAMMPS incremental form
 //            Fs <- rotate(Fs) - ks ut dt, |Fs| <= mu Fn; fd_prev is the dashpot force of the
-//            previous step (present only when the style has a dashpot, history_size() == 4)
+//            previous step (present only when the style has a dashpot, history_size() == 4).
+//            In 2D, Fs = fs t with t = z x n, and slot 2 (Fs_z, always 0 in the plane) keeps the signed
+//            size fs instead: carried to the new tangent exactly, with no square root.
 //   force on j = (Fn + fd) n + Fs, on i the opposite; torque on i = -ri n x Fs, on j = -rj n x Fs.
 // The Coulomb limit uses the elastic normal force (PFC; the dashpot does not raise it). The dashpot
 // may pull at the end of a collision (PFC linear model, dashpot mode 0, and LAMMPS), so the
@@ -153,18 +155,41 @@ void pair_loop(Simulation& sim, const Kernel& law) {
       }
 
       // Shear spring: rotate the stored force onto the current tangent plane (keeping its size),
-      // add the increment, cap by Coulomb. At the set-up evaluation the geometry is the one the
-      // force was last rotated to, so it is used as stored (a restarted run then recomputes the
-      // very same forces, bit for bit) unless the particles were moved between runs.
-      double sx = h[0], sy = h[1], sz = D2 ? 0.0 : h[2];
-      const double s2 = sx * sx + sy * sy + sz * sz;
-      const double sn = sx * nx + sy * ny + sz * nz;
-      if (s2 > 0.0 && (update || sn * sn > 1e-24 * s2)) {
-        if constexpr (D2) {  // in the plane Fs = fs t, t = (-ny, nx): keep its size and its side
-          const double st = ny * (-sx) + nx * sy;
-          const double fs = st != 0.0 ? std::copysign(std::sqrt(s2), st) : 0.0;
-          sx = -fs * ny; sy = fs * nx;
-        } else {
+      // add the increment, cap by Coulomb.
+      double sx, sy, sz = 0.0;
+      const double ks = L.ks;
+      double fo[S];
+      if constexpr (D2) {
+        // In the plane the shear force is fs t with t = z x n = (-ny, nx), and hist[2] (the z
+        // component, always 0 in 2D) keeps the signed size fs: the rotation onto the new tangent
+        // keeps fs, exactly, with no square root. hist[0..1] hold the vector fs t for dumps.
+        const double tx = -ny, ty = nx;
+        double fs = h[2];
+        if (update) {
+          const double f0 = fs;
+          const double ut = vrx * tx + vry * ty - Wz;  // u . t (W x n = Wz t)
+          fs -= ks * ut * dt;
+          const double fmax = mu * L.fn;
+          if (fs * fs > fmax * fmax) {
+            fs = std::copysign(fmax, fs);
+            const double w = -0.5 * (f0 + fs) * ut * dt;
+            e_slip += w - (ks > 0.0 ? 0.5 * (fs * fs - f0 * f0) / ks : 0.0);
+          }
+        }
+        sx = fs * tx; sy = fs * ty;
+        h[0] = sx; h[1] = sy; h[2] = fs;
+        // force on j, torques on i and j: n x Fs = fs z
+        const double fnt = L.fn + fd;
+        fo[0] = fnt * nx + sx; fo[1] = fnt * ny + sy; fo[2] = -ri * fs; fo[3] = -rj * fs;
+        if (tally) e_strain += L.strain + (ks > 0.0 ? 0.5 * fs * fs / ks : 0.0);
+      } else {
+        // At the set-up evaluation the geometry is the one the force was last rotated to, so it is
+        // used as stored (a restarted run then recomputes the very same forces, bit for bit) unless
+        // the particles were moved between runs.
+        sx = h[0]; sy = h[1]; sz = h[2];
+        const double s2 = sx * sx + sy * sy + sz * sz;
+        const double sn = sx * nx + sy * ny + sz * nz;
+        if (s2 > 0.0 && (update || sn * sn > 1e-24 * s2)) {
           sx -= sn * nx; sy -= sn * ny; sz -= sn * nz;
           const double p2 = sx * sx + sy * sy + sz * sz;
           if (p2 > 0.0) {
@@ -172,40 +197,28 @@ void pair_loop(Simulation& sim, const Kernel& law) {
             sx *= scale; sy *= scale; sz *= scale;
           }
         }
-      }
-      const double ks = L.ks;
-      if (update) {
-        const double ox = sx, oy = sy, oz = sz, o2 = sx * sx + sy * sy + sz * sz;
-        sx -= ks * utx * dt; sy -= ks * uty * dt; sz -= ks * utz * dt;
-        const double fmax = mu * L.fn;
-        const double f2 = sx * sx + sy * sy + sz * sz;
-        if (f2 > fmax * fmax) {
-          const double scale = fmax > 0.0 ? fmax / std::sqrt(f2) : 0.0;
-          sx *= scale; sy *= scale; sz *= scale;
-          const double w = -0.5 * ((ox + sx) * utx + (oy + sy) * uty + (oz + sz) * utz) * dt;
-          const double n2 = sx * sx + sy * sy + sz * sz;
-          e_slip += w - (ks > 0.0 ? 0.5 * (n2 - o2) / ks : 0.0);
+        if (update) {
+          const double ox = sx, oy = sy, oz = sz, o2 = sx * sx + sy * sy + sz * sz;
+          sx -= ks * utx * dt; sy -= ks * uty * dt; sz -= ks * utz * dt;
+          const double fmax = mu * L.fn;
+          const double f2 = sx * sx + sy * sy + sz * sz;
+          if (f2 > fmax * fmax) {
+            const double scale = fmax > 0.0 ? fmax / std::sqrt(f2) : 0.0;
+            sx *= scale; sy *= scale; sz *= scale;
+            const double w = -0.5 * ((ox + sx) * utx + (oy + sy) * uty + (oz + sz) * utz) * dt;
+            const double n2 = sx * sx + sy * sy + sz * sz;
+            e_slip += w - (ks > 0.0 ? 0.5 * (n2 - o2) / ks : 0.0);
+          }
         }
-      }
-      h[0] = sx; h[1] = sy;
-      if (!D2) h[2] = sz;
-
-      // Forces and torques: force on j, torques on i and on j.
-      const double fnt = L.fn + fd;
-      const double Fx = fnt * nx + sx, Fy = fnt * ny + sy;
-      [[maybe_unused]] const double Fz = fnt * nz + sz;
-      double fo[S];
-      // n x Fs
-      const double mz = nx * sy - ny * sx;
-      if constexpr (D2) {
-        fo[0] = Fx; fo[1] = Fy; fo[2] = -ri * mz; fo[3] = -rj * mz;
-      } else {
-        const double mx = ny * sz - nz * sy, my = nz * sx - nx * sz;
-        fo[0] = Fx; fo[1] = Fy; fo[2] = Fz;
+        h[0] = sx; h[1] = sy; h[2] = sz;
+        // Forces and torques: force on j, torques on i and on j (n x Fs).
+        const double fnt = L.fn + fd;
+        const double mx = ny * sz - nz * sy, my = nz * sx - nx * sz, mz = nx * sy - ny * sx;
+        fo[0] = fnt * nx + sx; fo[1] = fnt * ny + sy; fo[2] = fnt * nz + sz;
         fo[3] = -ri * mx; fo[4] = -ri * my; fo[5] = -ri * mz;
         fo[6] = -rj * mx; fo[7] = -rj * my; fo[8] = -rj * mz;
+        if (tally) e_strain += L.strain + (ks > 0.0 ? 0.5 * (sx * sx + sy * sy + sz * sz) / ks : 0.0);
       }
-      if (tally) e_strain += L.strain + (ks > 0.0 ? 0.5 * (sx * sx + sy * sy + sz * sz) / ks : 0.0);
 
       // Rolling resistance (PFC's rolling-resistance linear model): an incremental moment
       // Mr -= kr (w_j - w_i)_bending dt with kr = ks Rbar^2, Rbar = ri rj / (ri + rj), capped at

@@ -8,7 +8,8 @@
 //   group, id1 < id2, sorted by (id1, id2). Columns: id1 id2 x y z (contact point: on the line of
 //   centres, at ri - overlap/2 from particle 1) nx ny nz (unit normal 1 -> 2) overlap fn fs fx fy fz.
 //   fn = kn overlap with kn = ContactStyle::normal_stiffness(ri, rj) (exact for the linear model, the
-//   elastic part only: no dashpot); the shear force is the style's history hist[0..2], the force on
+//   elastic part only: no dashpot); the shear force is the style's history hist[0..2] (in 2D
+//   hist[0..1]; slot 2 holds the signed size there), the force on
 //   particle 2 (styles/contact/pair_loop.hpp), fs its magnitude; (fx fy fz) is the total force on
 //   particle 1 by particle 2 = -fn n - Fs.
 // bonds: intact bonds with both particles in the group, sorted by (id1, id2). Columns: id1 id2 x y z
@@ -145,6 +146,7 @@ class DumpLocal : public Dump {
         for (int k = 0; k < 3; ++k) s[k] = nl.hist[static_cast<size_t>(it.q) * hs + k];
       else if (hs == 2 && nl.hist.size() >= static_cast<size_t>(it.q + 1) * hs)
         for (int k = 0; k < 2; ++k) s[k] = nl.hist[static_cast<size_t>(it.q) * hs + k];
+      if (sim.domain.dimension == 2) s[2] = 0;  // 2D: hist[2] is the signed size fs (pair_loop.hpp)
       double fs = std::sqrt(s[0] * s[0] + s[1] * s[1] + s[2] * s[2]);
       double lc = p.radius[i] - 0.5 * delta;
       double c[3] = {p.x[i] + lc * nx, p.y[i] + lc * ny, p.z[i] + lc * nz};
