@@ -119,13 +119,13 @@ struct Pair {
   double n[3], delta, ri, rj;
 };
 
-Pair oblique_pair(uint64_t seed, const std::string& style) {
+Pair oblique_pair(uint64_t seed, const std::string& style, int dim = 3) {
   cleave::Rng rng(seed);
   Pair P;
-  P.sim = make_sim(3, -1, 1);
+  P.sim = make_sim(dim, -1, 1);
   P.ri = 0.01;
   P.rj = 0.015;
-  double u[3] = {rng.normal(), rng.normal(), rng.normal()};
+  double u[3] = {rng.normal(), rng.normal(), dim == 3 ? rng.normal() : 0.0};
   double len = std::sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]);
   for (int d = 0; d < 3; ++d) P.n[d] = u[d] / len;
   P.delta = 2e-4;
@@ -137,6 +137,7 @@ Pair oblique_pair(uint64_t seed, const std::string& style) {
   for (size_t i = 0; i < 2; ++i) {
     p.vx[i] = rng.normal(); p.vy[i] = rng.normal(); p.vz[i] = rng.normal();
     p.wx[i] = 50 * rng.normal(); p.wy[i] = 50 * rng.normal(); p.wz[i] = 50 * rng.normal();
+    if (dim == 2) p.vz[i] = p.wx[i] = p.wy[i] = 0;  // motion in the plane
   }
   P.sim->dt = 1e-6;
   P.sim->step = 1;  // inside a run (not the set-up evaluation): the shear spring is incremented
@@ -154,10 +155,12 @@ void cross(const double a[3], const double b[3], double c[3]) {
   c[2] = a[0] * b[1] - a[1] * b[0];
 }
 
-TEST(ContactLinear, ObliqueContactForcesAndTorques) {
+class ContactLinearDim : public ::testing::TestWithParam<int> {};
+
+TEST_P(ContactLinearDim, ObliqueContactForcesAndTorques) {
   const double kn = 2e6, ks = 1e6;
   for (uint64_t seed : {1u, 2u, 3u, 4u, 5u}) {
-    Pair P = oblique_pair(seed, "contact_style linear kn 2e6 ks 1e6 friction 100");
+    Pair P = oblique_pair(seed, "contact_style linear kn 2e6 ks 1e6 friction 100", GetParam());
     auto& p = P.sim->particles;
     size_t i = idx(*P.sim, P.a), j = idx(*P.sim, P.b);
     // First principles: velocity of each particle's material at its contact point.
@@ -215,9 +218,9 @@ TEST(ContactLinear, SetupEvaluationDoesNotLoadTheShearSpring) {
   EXPECT_NE(sim->particles.fy[1], 0.0);
 }
 
-TEST(ContactLinear, CoulombCapAndSlipEnergy) {
+TEST_P(ContactLinearDim, CoulombCapAndSlipEnergy) {
   const double kn = 2e6, mu = 0.001;
-  Pair P = oblique_pair(7, "contact_style linear kn 2e6 ks 1e6 friction 0.001");
+  Pair P = oblique_pair(7, "contact_style linear kn 2e6 ks 1e6 friction 0.001", GetParam());
   auto& p = P.sim->particles;
   size_t j = idx(*P.sim, P.b);
   double f[3] = {p.fx[j], p.fy[j], p.fz[j]};
@@ -229,6 +232,39 @@ TEST(ContactLinear, CoulombCapAndSlipEnergy) {
   // Slip from an unloaded spring in one step: the trial force (ks |ut| dt) exceeds the cap Fc;
   // dissipated = 0.5 Fc |ut| dt - 0.5 Fc^2 / ks.
   EXPECT_GT(P.sim->energy.slip, 0.0);
+}
+
+TEST(ContactLinear, PlaneShearForceTurnsWithTheContactKeepingItsSizeAndSide) {
+  // 2D: the shear force is fs t (t = z x n) and its signed size fs is what the history keeps.
+  // Turning the pair rigidly by +-0.7 rad about z must turn the force with it, exactly: the force
+  // on j after the turn is the rotated force before it, normal and shear parts alike.
+  for (double angle : {0.7, -0.7}) {
+    Pair P = oblique_pair(13, "contact_style linear kn 2e6 ks 1e6 friction 100", 2);
+    auto& p = P.sim->particles;
+    size_t i = idx(*P.sim, P.a), j = idx(*P.sim, P.b);
+    const double f0[2] = {p.fx[j], p.fy[j]};
+    const double fn0 = 2e6 * P.delta;
+    const double fs0 = -P.n[1] * f0[0] + P.n[0] * f0[1];  // F . t
+    ASSERT_GT(std::abs(fs0), 1e-6 * fn0);  // the shear spring is loaded
+    for (size_t k = 0; k < 2; ++k) p.vx[k] = p.vy[k] = p.wz[k] = 0;
+    const double c = std::cos(angle), sn = std::sin(angle);
+    const double dx = p.x[j] - p.x[i], dy = p.y[j] - p.y[i];
+    p.x[j] = p.x[i] + c * dx - sn * dy;
+    p.y[j] = p.y[i] + sn * dx + c * dy;
+    p.zero_forces();
+    P.sim->contact->compute(*P.sim);
+    EXPECT_NEAR(p.fx[j], c * f0[0] - sn * f0[1], 1e-12 * fn0) << angle;
+    EXPECT_NEAR(p.fy[j], sn * f0[0] + c * f0[1], 1e-12 * fn0) << angle;
+    // torques: -ri fs on i and -rj fs on j (n x Fs = fs z), the size unchanged by the turn
+    EXPECT_NEAR(p.tz[i], -P.ri * fs0, 1e-12 * fn0 * P.ri);
+    EXPECT_NEAR(p.tz[j], -P.rj * fs0, 1e-12 * fn0 * P.rj);
+    // the history's vector (what dumps read) and its signed size agree
+    const double* h = P.sim->neighbor.hist.data();
+    const double nx = c * P.n[0] - sn * P.n[1], ny = sn * P.n[0] + c * P.n[1];
+    EXPECT_NEAR(h[2], fs0, 1e-12 * fn0);
+    EXPECT_NEAR(h[0], -ny * fs0, 1e-12 * fn0);
+    EXPECT_NEAR(h[1], nx * fs0, 1e-12 * fn0);
+  }
 }
 
 TEST(ContactLinear, ShearSpringIsRotatedAndKeptAcrossSteps) {
@@ -279,6 +315,9 @@ TEST(ContactLinear, ShearSpringIsRotatedAndKeptAcrossSteps) {
   EXPECT_EQ(P.sim->neighbor.touch[0], 0);
   for (int k = 0; k < 3; ++k) EXPECT_EQ(P.sim->neighbor.hist[k], 0.0);
 }
+
+INSTANTIATE_TEST_SUITE_P(Dim, ContactLinearDim, ::testing::Values(2, 3),
+                         [](const ::testing::TestParamInfo<int>& i) { return i.param == 2 ? "Plane" : "Space"; });
 
 }  // namespace
 }  // namespace cleave_physics_test
