@@ -37,6 +37,9 @@ class NeighborList {
   bool needs_build(const Simulation& sim) const;
   void build(Simulation& sim);
   void invalidate() { valid_ = false; }
+  // Changes at every build (and so at every reordering of the particles). Between two builds no
+  // particle moves more than skin / 2 from where it was at the build.
+  uint64_t version() const { return version_; }
   // Contact history of a pair carried over rebuilds needs the tags as they were at the last build.
   const std::vector<int64_t>& row_tags() const { return old_tags_; }
   void clear();

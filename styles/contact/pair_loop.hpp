@@ -52,22 +52,26 @@ inline bool setup_call(const Simulation& sim) { return sim.step == sim.run_start
 
 // Kernel requirements: `NormalLaw operator()(ri, rj, mi, mj, delta, inv_rsum) const` (inv_rsum =
 // 1 / (ri + rj), from the division the loop shares with 1 / d) and members `mu`, `mu_r`.
-template <bool D2, class Kernel>
+// FD: the style has a normal dashpot (its force of the last step in the history); ROLL: rolling
+// resistance. Both are template arguments so that the common loop (no dashpot, no rolling) carries
+// neither their code nor their branches.
+template <bool D2, bool FD, bool ROLL, class Kernel>
 void pair_loop(Simulation& sim, const Kernel& law) {
   auto& p = sim.particles;
   auto& nl = sim.neighbor;
   const Domain& dom = sim.domain;
-  const int hs = nl.hsize;
   // History: [Fs(3)] [+ previous dashpot force (1)] [+ rolling moment (3) when law.mu_r > 0].
-  const bool has_roll = law.mu_r > 0.0;
-  const bool has_fd = hs - (has_roll ? 3 : 0) >= 4;
-  const int roll_at = has_fd ? 4 : 3;
+  constexpr bool has_roll = ROLL, has_fd = FD;
+  constexpr int roll_at = has_fd ? 4 : 3;
+  constexpr int hs = roll_at + (has_roll ? 3 : 0);
   const bool update = !setup_call(sim);
   const bool tally = sim.energy.tally;
   const double dt = sim.dt;
   const double mu = law.mu;
   const size_t n = p.size();
   if (nl.first.size() != n + 1) return;  // no list yet (nothing to do before the first build)
+  if (nl.hsize != hs)
+    throw RuntimeError(fmt::format("contact history of {} values per pair, the loop expects {}", nl.hsize, hs));
 
   const double *X = p.x.data(), *Y = p.y.data(), *Z = p.z.data();
   const double *VX = p.vx.data(), *VY = p.vy.data(), *VZ = p.vz.data();
@@ -148,7 +152,7 @@ void pair_loop(Simulation& sim, const Kernel& law) {
 
       // Dashpot.
       double fd = 0.0;
-      if (has_fd) {
+      if constexpr (has_fd) {
         fd = -L.cn * vn;
         if (update) e_damp += -0.5 * (h[3] + fd) * vn * dt;
         h[3] = fd;
@@ -223,7 +227,7 @@ void pair_loop(Simulation& sim, const Kernel& law) {
       // Rolling resistance (PFC's rolling-resistance linear model): an incremental moment
       // Mr -= kr (w_j - w_i)_bending dt with kr = ks Rbar^2, Rbar = ri rj / (ri + rj), capped at
       // mu_r Rbar Fn; +Mr acts on j, -Mr on i. Work beyond the cap is slip dissipation.
-      if (has_roll) {
+      if constexpr (has_roll) {
         double* m = h + roll_at;
         const double rb = ri * rj / rsum, kr = ks * rb * rb;
         double dwx = D2 ? 0.0 : WX[j] - WX[i], dwy = D2 ? 0.0 : WY[j] - WY[i], dwz = WZ[j] - WZ[i];
@@ -305,8 +309,17 @@ void pair_loop(Simulation& sim, const Kernel& law) {
 // Dispatches on the dimension.
 template <class Kernel>
 void run_pair_loop(Simulation& sim, const Kernel& law) {
-  if (sim.domain.dimension == 2) pair_loop<true>(sim, law);
-  else pair_loop<false>(sim, law);
+  // History: [Fs(3)] [+ previous dashpot force (1)] [+ rolling moment (3) when law.mu_r > 0].
+  const bool roll = law.mu_r > 0.0;
+  const bool fd = sim.neighbor.hsize - (roll ? 3 : 0) >= 4;
+  const bool d2 = sim.domain.dimension == 2;
+  if (d2) {
+    if (roll) fd ? pair_loop<true, true, true>(sim, law) : pair_loop<true, false, true>(sim, law);
+    else fd ? pair_loop<true, true, false>(sim, law) : pair_loop<true, false, false>(sim, law);
+  } else {
+    if (roll) fd ? pair_loop<false, true, true>(sim, law) : pair_loop<false, false, true>(sim, law);
+    else fd ? pair_loop<false, true, false>(sim, law) : pair_loop<false, false, false>(sim, law);
+  }
 }
 
 }  // namespace cleave::contact

@@ -5,13 +5,19 @@
 // normal +AXIS); `hi`: from above (normal -AXIS). The wall moves at the velocity (default 0):
 // POSITION += V_AXIS dt each step, and the tangential components move its surface (friction).
 //
-// Contact with each particle of the group (no neighbour list: the group is scanned): overlap
+// Contact with each particle of the group: overlap
 // delta = r - (distance from the plane to the centre); while delta > 0, Fn = kn delta along the
 // normal, and an incremental tangential spring Fs <- Fs - ks dUs (dUs = slip of the particle's
 // contact point relative to the wall surface over the step, spin included) capped by
 // |Fs| <= MU Fn, with torque (-r n) x Fs on the particle. The shear spring of each particle lives
 // in the per-particle array "wall:ID" (3 doubles), so it follows sorting and restarts; it is zeroed
 // when the particle leaves the wall.
+// Candidates: the group is scanned only when the neighbour list is rebuilt (or the wall has moved
+// half a skin, or a run starts); the particles that can reach the wall before the next scan (within
+// two skins of it) are kept in a list, in index order, and only they are evaluated. The wall force
+// and the energies are summed over the list in index order on one thread, so a particle that does
+// not touch adds exactly nothing: the sums have the same bits whatever the list holds (a restarted
+// run builds its list at another step) and for any thread count.
 // Law: kn, ks and MU default to the contact style's wall_law(r) (linear emod: kn = A E / r), which
 // works with any contact style; the kn / ks / friction keywords override them one by one. With no
 // contact style all three keywords are needed (friction 0: a frictionless platen).
@@ -23,12 +29,11 @@
 // particles) goes to energy.boundary, slip to energy.slip, and at tally steps the springs'
 // 0.5 Fn^2/kn + 0.5 |Fs|^2/ks to energy.wall_strain.
 #include <algorithm>
-#include <atomic>
 #include <cmath>
+#include <limits>
 
 #include <fmt/format.h>
 
-#include "core/parallel.hpp"
 #include "core/simulation.hpp"
 #include "fix/fix_util.hpp"
 
@@ -92,19 +97,19 @@ class FixWallMove : public Fix {
     const double* X[3] = {p.x.data(), p.y.data(), p.z.data()};
     double n[3] = {0, 0, 0};
     n[axis_] = sign_;
-    // Blocks of particles on all threads (each particle's force is its own); the wall force and the
-    // energies are summed in block order (core/parallel.hpp): the same bits for any thread count.
-    // A particle's wall law is filled at its first contact; a wall without a normal stiffness is
-    // reported after the loop (no exception may leave a thread).
-    std::atomic<bool> no_kn{false};
-    double sums[5] = {0, 0, 0, 0, 0};  // F (force of the wall on the particles), slip, strain
     const int ax = axis_;
     const double sg = sign_, pos = pos_;
-    par::block_reduce<5>(p.size(), scratch_, [&](size_t lo, size_t hi, double* out) {
+    const double skin = sim.neighbor.skin;
+    if (!update || !(skin > 0) || p.size() != cand_n_ || sim.neighbor.version() != cand_version_ ||
+        std::abs(pos - cand_pos_) > 0.5 * skin)
+      find_candidates(sim, hist, skin);
+    // A particle's wall law is filled at its first contact; a wall without a normal stiffness is
+    // reported after the loop.
+    bool no_kn = false;
     double F[3] = {0, 0, 0};
     double e_slip = 0, e_strain = 0;
-    for (size_t i = lo; i < hi; ++i) {
-      if (!(p.mask[i] & groupbit)) continue;
+    for (const int ci : cand_) {
+      const size_t i = static_cast<size_t>(ci);
       double* h = hist + 3 * i;
       const double r = p.radius[i];
       const double delta = r - sg * (X[ax][i] - pos);
@@ -155,13 +160,9 @@ class FixWallMove : public Fix {
       for (int d = 0; d < 3; ++d) F[d] += f[d];
       if (tally) e_strain += 0.5 * fn * fn / kn + (ks > 0.0 ? 0.5 * (s[0] * s[0] + s[1] * s[1] + s[2] * s[2]) / ks : 0.0);
     }
-    out[0] += F[0]; out[1] += F[1]; out[2] += F[2]; out[3] += e_slip; out[4] += e_strain;
-    }, sums);
     if (no_kn)
       throw RuntimeError(fmt::format("fix {} wall_move: the contact style gives no normal stiffness for the wall; "
                                      "give `kn`", id));
-    const double F[3] = {sums[0], sums[1], sums[2]};
-    const double e_slip = sums[3], e_strain = sums[4];
     if (update) sim.energy.boundary += 0.5 * ((fprev_[0] + F[0]) * v_[0] + (fprev_[1] + F[1]) * v_[1] +
                                               (fprev_[2] + F[2]) * v_[2]) * dt;
     for (int d = 0; d < 3; ++d) fprev_[d] = F[d];
@@ -202,7 +203,33 @@ class FixWallMove : public Fix {
     return false;
   }
 
-  std::vector<double> scratch_;
+  // The group's particles within two skins of the wall (index order); the others' shear springs are
+  // cleared (they have left the wall). Without a neighbour skin (no list) every group member is a
+  // candidate. A particle of a candidate list moves less than skin / 2 from its position at the list's
+  // last build and the wall less than skin / 2 before the next scan, so none can reach it unlisted.
+  void find_candidates(Simulation& sim, double* hist, double skin) {
+    const auto& p = sim.particles;
+    const double* X = axis_ == 0 ? p.x.data() : axis_ == 1 ? p.y.data() : p.z.data();
+    const double reach = skin > 0 ? 2.0 * skin : std::numeric_limits<double>::infinity();
+    cand_.clear();
+    for (size_t i = 0; i < p.size(); ++i) {
+      if (!(p.mask[i] & groupbit)) continue;
+      if (p.radius[i] - sign_ * (X[i] - pos_) > -reach) {
+        cand_.push_back(static_cast<int>(i));
+      } else {
+        double* h = hist + 3 * i;
+        h[0] = h[1] = h[2] = 0.0;
+      }
+    }
+    cand_n_ = p.size();
+    cand_version_ = sim.neighbor.version();
+    cand_pos_ = pos_;
+  }
+
+  std::vector<int> cand_;
+  size_t cand_n_ = 0;
+  uint64_t cand_version_ = ~0ull;
+  double cand_pos_ = 0;
   int axis_ = 0;
   double sign_ = 1.0;  // +1: lo wall (normal +AXIS), -1: hi wall
   double pos_ = 0;

@@ -166,6 +166,32 @@ TEST(WallMove, MovingPlatenWorkBalancesEnergy) {
   EXPECT_LT(max_bal, 1e-4 * sim->energy.boundary);
 }
 
+TEST(WallMove, FarWallAndFarParticleMeetAcrossManySkins) {
+  // The wall evaluates only the particles near it, listed when the neighbour list is rebuilt or the
+  // wall has moved half a skin. Starting 100 skins apart, a descending platen must still catch a
+  // disk at rest, and a disk flying at a floor must still bounce: an elastic (undamped, frictionless)
+  // collision with a wall moving at -v sends the disk off at -2 v, a fixed floor returns +v.
+  const double r = 0.01, rho = 2650, kn = 1e6;
+  const double m = disk_mass(r, rho);
+  const double dt = 0.02 * std::sqrt(m / kn);
+  for (const bool platen : {true, false}) {
+    auto sim = make_sim(2, -1, 1);
+    add(*sim, 0, 0.5, 0, r, rho);
+    cmd(*sim, "contact_style linear kn 1e6 ks 5e5 friction 0");
+    cmd(*sim, "fix 1 all nve/sphere");
+    const double v = 0.5;
+    const double gap = 100 * 0.2 * r;  // the neighbour skin is 0.2 r
+    if (platen) cmd(*sim, "fix top all wall_move plane y " + num(0.5 + r + gap) + " hi velocity 0 " + num(-v) + " 0");
+    else cmd(*sim, "fix floor all wall_move plane y " + num(0.5 - r - gap) + " lo");
+    cmd(*sim, "timestep " + num(dt));
+    cmd(*sim, "thermo 100000");
+    if (!platen) sim->particles.vy[0] = -v;
+    const double t_contact = pi * std::sqrt(m / kn);
+    sim->run(static_cast<int64_t>((gap / v + 2 * t_contact) / dt));
+    EXPECT_NEAR(sim->particles.vy[0], platen ? -2 * v : v, 1e-3 * v) << (platen ? "platen" : "floor");
+  }
+}
+
 TEST(WallMove, NeedsALawAndAValidAxis) {
   auto sim = make_sim(2, -1, 1);
   add(*sim, 0, 0.01, 0, 0.01, 2650);
