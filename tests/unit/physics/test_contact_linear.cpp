@@ -234,6 +234,27 @@ TEST_P(ContactLinearDim, CoulombCapAndSlipEnergy) {
   EXPECT_GT(P.sim->energy.slip, 0.0);
 }
 
+TEST_P(ContactLinearDim, ShearSpringAddsItsIncrementAtEveryStep) {
+  // Held still in space with a constant relative velocity, the shear force grows by ks |ut| dt per
+  // evaluation: after N evaluations it is N times the first one (friction high: no slip).
+  Pair P = oblique_pair(17, "contact_style linear kn 2e6 ks 1e6 friction 100", GetParam());
+  auto& p = P.sim->particles;
+  size_t j = idx(*P.sim, P.b);
+  const double fn0 = 2e6 * P.delta;
+  double s1[3];
+  for (int d = 0; d < 3; ++d) s1[d] = (d == 0 ? p.fx[j] : d == 1 ? p.fy[j] : p.fz[j]) - fn0 * P.n[d];
+  const int N = 40;
+  for (int k = 2; k <= N; ++k) {
+    P.sim->step = k;
+    p.zero_forces();
+    P.sim->contact->compute(*P.sim);
+  }
+  for (int d = 0; d < 3; ++d) {
+    const double sN = (d == 0 ? p.fx[j] : d == 1 ? p.fy[j] : p.fz[j]) - fn0 * P.n[d];
+    EXPECT_NEAR(sN, N * s1[d], 1e-9 * fn0) << "component " << d;
+  }
+}
+
 TEST(ContactLinear, PlaneShearForceTurnsWithTheContactKeepingItsSizeAndSide) {
   // 2D: the shear force is fs t (t = z x n) and its signed size fs is what the history keeps.
   // Turning the pair rigidly by +-0.7 rad about z must turn the force with it, exactly: the force
