@@ -48,8 +48,9 @@ params:
   damping: 0.7           # PFC's default local damping coefficient
   porosity: 0.16         # 2D area porosity of PFC2D rock models
   gap: 0.02mm            # installation gap: 10 % of r_min
-  platen_speed: 0.05     # m/s per platen (strain rate 1/s). Quasi-static: halving it changed the quick
-                         #   intact peak by -1.2 % (seeds 7-9); doubling it (0.1) raised the medium
-                         #   intact peak by +2.3 % (106.3 -> 108.8 MPa, seed 7), so 0.05 is the fastest
-                         #   rate of the two that meets the 2 % criterion
+  platen_speed: 0.08     # m/s per platen (strain rate 1.6/s), chosen as quasi-static: halving it changes
+                         #   the full-resolution intact peak by -0.3 % (seed 7: 79.07 MPa at 0.08,
+                         #   78.83 at 0.04); at res medium halving 0.08 changes it by -1.0 % (seed 7)
+                         #   and +0.2 % (seed 8), halving 0.16 by -1.9 % and -1.7 % (bench/RESULTS.md,
+                         #   session 5). Sessions 1-4 used 0.05 (full intact 78.25 MPa).
   seed: 7                # packing seed
