@@ -30,12 +30,13 @@ struct LinearKernel {
   double mu_r = 0.0;  // rolling-resistance coefficient (0: off)
   double inv_kratio = 0.0;  // 1 / kratio (set with kratio)
 
+  // PFC's contact area for the emod form: 2 r t in 2D, pi r^2 in 3D.
+  inline double area(double r) const { return d2 ? 2.0 * r * thickness : std::numbers::pi * r * r; }
   inline double kn_of(double ri, double rj) const {
     if (!emod_form) return kn;
     const double r = rj > 0 ? std::min(ri, rj) : ri;
     const double L = rj > 0 ? ri + rj : ri;
-    const double A = d2 ? 2.0 * r * thickness : std::numbers::pi * r * r;
-    return A * emod / L;
+    return area(r) * emod / L;
   }
   inline double ks_of(double knv) const { return emod_form ? knv * inv_kratio : ks; }
 
@@ -43,7 +44,7 @@ struct LinearKernel {
                                        double inv_rsum) const {
     // kn_of with the loop's 1 / (ri + rj): no division per contact.
     const double r = std::min(ri, rj);
-    const double k = emod_form ? (d2 ? 2.0 * r * thickness : std::numbers::pi * r * r) * emod * inv_rsum : kn;
+    const double k = emod_form ? area(r) * emod * inv_rsum : kn;
     double cn = 0.0;
     if (beta > 0.0) {
       const double meff = mi * mj / (mi + mj);
