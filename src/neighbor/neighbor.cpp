@@ -6,6 +6,11 @@
 
 #include <fmt/format.h>
 
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
+#include "core/parallel.hpp"
 #include "core/simulation.hpp"
 
 namespace cleave {
@@ -136,27 +141,21 @@ void NeighborList::build(Simulation& sim) {
   double gap = sim.contact ? sim.contact->interaction_gap() : 0.0;
   double cell = 2 * rmax + skin + gap;
 
-  // Old pairs, keyed by tag pair, to carry contact history over.
-  std::vector<std::pair<uint64_t, int>> old_keys;
+  // The old list stays as it was (rows by the old order, partners by tag) until the new one has
+  // taken over the history of its pairs.
+  std::vector<int> old_first, old_nbr;
   std::vector<double> old_hist;
-  if (hsize > 0 && !nbr.empty() && first.size() >= 2) {
-    size_t nold = first.size() - 1;
-    for (size_t i = 0; i < nold && i < old_tags_.size(); ++i)
-      for (int q = first[i]; q < first[i + 1]; ++q) {
-        bool keep = touch.size() > static_cast<size_t>(q) && touch[q];
-        for (int h = 0; h < hsize && !keep; ++h) keep = hist[static_cast<size_t>(q) * hsize + h] != 0.0;
-        if (!keep) continue;
-        uint64_t key = (static_cast<uint64_t>(old_tags_[i]) << 32) | static_cast<uint64_t>(old_jtags_[q]);
-        old_keys.emplace_back(key, static_cast<int>(old_hist.size() / hsize));
-        old_hist.insert(old_hist.end(), hist.begin() + static_cast<long>(q) * hsize,
-                        hist.begin() + static_cast<long>(q + 1) * hsize);
-      }
-    std::sort(old_keys.begin(), old_keys.end());
+  std::vector<char> old_touch;
+  std::vector<int64_t> old_rtags, old_ptags;
+  const bool carry = hsize > 0 && !nbr.empty() && first.size() >= 2;
+  if (carry) {
+    old_first.swap(first); old_nbr.swap(nbr); old_hist.swap(hist); old_touch.swap(touch);
+    old_rtags.swap(old_tags_); old_ptags.swap(old_jtags_);
   }
 
   if (sort_every > 0 && nbuilds % sort_every == 0) spatial_sort(sim, cell);
 
-  // Bin.
+  // Bin: a counting sort of the particles by cell, each cell's particles in index order.
   int nc[3] = {1, 1, 1};
   double blo[3], bcell[3];
   const std::vector<double>* X[3] = {&p.x, &p.y, &p.z};
@@ -173,78 +172,138 @@ void NeighborList::build(Simulation& sim) {
     blo[d] = lo;
     bcell[d] = nc[d] > 0 && L > 0 ? L / nc[d] : 1.0;
   }
-  size_t ncell = static_cast<size_t>(nc[0]) * nc[1] * nc[2];
-  cell_head_.assign(ncell, -1);
-  cell_next_.assign(n, -1);
-  std::vector<int> pc(n * 3);
-  for (size_t i = 0; i < n; ++i) {
+  const size_t ncell = static_cast<size_t>(nc[0]) * nc[1] * nc[2];
+  pc_.resize(n * 3);
+  cell_of_.resize(n);
+#pragma omp parallel for schedule(static)
+  for (long li = 0; li < static_cast<long>(n); ++li) {
+    const size_t i = static_cast<size_t>(li);
     int c[3];
     for (int d = 0; d < 3; ++d) {
       int k = static_cast<int>(((*X[d])[i] - blo[d]) / bcell[d]);
       c[d] = std::clamp(k, 0, nc[d] - 1);
-      pc[i * 3 + d] = c[d];
+      pc_[i * 3 + d] = c[d];
     }
-    size_t id = (static_cast<size_t>(c[2]) * nc[1] + c[1]) * nc[0] + c[0];
-    // Insert at the end of the cell's chain so each chain is in index order (deterministic).
-    cell_next_[i] = -1;
-    if (cell_head_[id] < 0) cell_head_[id] = static_cast<int>(i);
-    else {
-      int t = cell_head_[id];
-      while (cell_next_[t] >= 0) t = cell_next_[t];
-      cell_next_[t] = static_cast<int>(i);
-    }
+    cell_of_[i] = static_cast<int>((static_cast<size_t>(c[2]) * nc[1] + c[1]) * nc[0] + c[0]);
+  }
+  cell_start_.assign(ncell + 1, 0);
+  for (size_t i = 0; i < n; ++i) ++cell_start_[static_cast<size_t>(cell_of_[i]) + 1];
+  for (size_t c = 0; c < ncell; ++c) cell_start_[c + 1] += cell_start_[c];
+  cell_list_.resize(n);
+  {
+    std::vector<int> fill(cell_start_.begin(), cell_start_.end() - 1);
+    for (size_t i = 0; i < n; ++i) cell_list_[static_cast<size_t>(fill[static_cast<size_t>(cell_of_[i])]++)] = static_cast<int>(i);
   }
 
+  // Rows, in parallel: each thread lists a contiguous range of rows into its own buffer; the
+  // buffers are then joined in row order, so the list is the same for any thread count.
   first.assign(n + 1, 0);
-  nbr.clear();
-  std::vector<int> stencil;
   const int rz = dom.dimension == 3 ? 1 : 0;
-  for (size_t i = 0; i < n; ++i) {
-    first[i] = static_cast<int>(nbr.size());
-    stencil.clear();
-    for (int dz = -rz; dz <= rz; ++dz)
-      for (int dy = -1; dy <= 1; ++dy)
-        for (int dx = -1; dx <= 1; ++dx) {
-          int c[3] = {pc[i * 3] + dx, pc[i * 3 + 1] + dy, pc[i * 3 + 2] + dz};
-          bool ok = true;
-          for (int d = 0; d < 3; ++d) {
-            if (c[d] >= 0 && c[d] < nc[d]) continue;
-            if (dom.periodic[d] && d < dom.dimension) c[d] = (c[d] + nc[d]) % nc[d];
-            else ok = false;
+  const int* CS = cell_start_.data();
+  const int* CL = cell_list_.data();
+  const int* PC = pc_.data();
+  const int64_t* TAG = p.tag.data();
+  const double *PX = p.x.data(), *PY = p.y.data(), *PZ = p.z.data(), *PR = p.radius.data();
+  const int nthr = par::max_threads();
+  if (row_bufs_.size() < static_cast<size_t>(nthr)) row_bufs_.resize(static_cast<size_t>(nthr));
+  std::vector<size_t> offset(static_cast<size_t>(nthr) + 1, 0);
+#pragma omp parallel num_threads(nthr)
+  {
+#ifdef _OPENMP
+    const int tid = omp_get_thread_num(), nt = omp_get_num_threads();
+#else
+    const int tid = 0, nt = 1;
+#endif
+    const size_t lo = n * static_cast<size_t>(tid) / static_cast<size_t>(nt),
+                 hi = n * static_cast<size_t>(tid + 1) / static_cast<size_t>(nt);
+    std::vector<int>& loc = row_bufs_[static_cast<size_t>(tid)];
+    loc.clear();
+    int stencil[27];
+    for (size_t i = lo; i < hi; ++i) {
+      first[i] = static_cast<int>(loc.size());  // local for now
+      int ns = 0;
+      for (int dz = -rz; dz <= rz; ++dz)
+        for (int dy = -1; dy <= 1; ++dy)
+          for (int dx = -1; dx <= 1; ++dx) {
+            int c[3] = {PC[i * 3] + dx, PC[i * 3 + 1] + dy, PC[i * 3 + 2] + dz};
+            bool ok = true;
+            for (int d = 0; d < 3; ++d) {
+              if (c[d] >= 0 && c[d] < nc[d]) continue;
+              if (dom.periodic[d] && d < dom.dimension) c[d] = (c[d] + nc[d]) % nc[d];
+              else ok = false;
+            }
+            if (!ok) continue;
+            stencil[ns++] = static_cast<int>((static_cast<size_t>(c[2]) * nc[1] + c[1]) * nc[0] + c[0]);
           }
-          if (!ok) continue;
-          stencil.push_back(static_cast<int>((static_cast<size_t>(c[2]) * nc[1] + c[1]) * nc[0] + c[0]));
+      // A periodic direction of fewer than 3 cells wraps onto the same cell twice.
+      std::sort(stencil, stencil + ns);
+      ns = static_cast<int>(std::unique(stencil, stencil + ns) - stencil);
+      const size_t row0 = loc.size();
+      const double xi = PX[i], yi = PY[i], zi = PZ[i], ri = PR[i];
+      const int64_t ti = TAG[i];
+      for (int s = 0; s < ns; ++s)
+        for (int k = CS[stencil[s]]; k < CS[stencil[s] + 1]; ++k) {
+          const int j = CL[k];
+          if (TAG[j] <= ti) continue;  // each pair once, oriented from the lower tag
+          double dx = dom.min_image(0, PX[j] - xi), dy = dom.min_image(1, PY[j] - yi),
+                 dz = dom.min_image(2, PZ[j] - zi);
+          double cut = ri + PR[j] + skin + gap;
+          if (dx * dx + dy * dy + dz * dz < cut * cut) loc.push_back(j);
         }
-    std::sort(stencil.begin(), stencil.end());
-    stencil.erase(std::unique(stencil.begin(), stencil.end()), stencil.end());
-    size_t row0 = nbr.size();
-    for (int cidx : stencil)
-      for (int j = cell_head_[cidx]; j >= 0; j = cell_next_[j]) {
-        if (p.tag[j] <= p.tag[i]) continue;  // each pair once, oriented from the lower tag
-        double dx = dom.min_image(0, p.x[j] - p.x[i]), dy = dom.min_image(1, p.y[j] - p.y[i]),
-               dz = dom.min_image(2, p.z[j] - p.z[i]);
-        double cut = p.radius[i] + p.radius[j] + skin + gap;
-        if (dx * dx + dy * dy + dz * dz < cut * cut) nbr.push_back(j);
-      }
-    std::sort(nbr.begin() + static_cast<long>(row0), nbr.end());
+      std::sort(loc.begin() + static_cast<long>(row0), loc.end());
+    }
+    offset[static_cast<size_t>(tid) + 1] = loc.size();
+#pragma omp barrier
+#pragma omp single
+    {
+      for (int t = 0; t < nt; ++t) offset[static_cast<size_t>(t) + 1] += offset[static_cast<size_t>(t)];
+      nbr.resize(offset[static_cast<size_t>(nt)]);
+      first[n] = static_cast<int>(nbr.size());
+    }
+    const int base = static_cast<int>(offset[static_cast<size_t>(tid)]);
+    for (size_t i = lo; i < hi; ++i) first[i] += base;
+    std::copy(loc.begin(), loc.end(), nbr.begin() + base);
   }
-  first[n] = static_cast<int>(nbr.size());
 
-  hist.assign(nbr.size() * static_cast<size_t>(hsize), 0.0);
-  touch.assign(nbr.size(), 0);
+  const size_t np = nbr.size();
+  hist.assign(np * static_cast<size_t>(hsize), 0.0);
+  touch.assign(np, 0);
   old_tags_.assign(p.tag.begin(), p.tag.end());
-  old_jtags_.resize(nbr.size());
-  for (size_t q = 0; q < nbr.size(); ++q) old_jtags_[q] = p.tag[nbr[q]];
-  if (!old_keys.empty()) {
-    for (size_t i = 0; i < n; ++i)
+  old_jtags_.resize(np);
+  for (size_t q = 0; q < np; ++q) old_jtags_[q] = p.tag[static_cast<size_t>(nbr[q])];
+  if (carry) {
+    // A pair keeps its history when it was in the old list with a contact or a nonzero history:
+    // its old row is found by the tag of i, its old slot by the tag of j (rows are short).
+    const size_t nold = std::min(old_first.size() - 1, old_rtags.size());
+    int64_t tmax = -1;
+    for (size_t o = 0; o < nold; ++o) tmax = std::max(tmax, old_rtags[o]);
+    for (int64_t t : p.tag) tmax = std::max(tmax, t);
+    std::vector<int> old_row(static_cast<size_t>(tmax + 1), -1);
+    for (size_t o = 0; o < nold; ++o)
+      if (old_rtags[o] >= 0) old_row[static_cast<size_t>(old_rtags[o])] = static_cast<int>(o);
+    const int hs = hsize;
+#pragma omp parallel for schedule(static)
+    for (long li = 0; li < static_cast<long>(n); ++li) {
+      const size_t i = static_cast<size_t>(li);
+      if (first[i] == first[i + 1] || TAG[i] < 0) continue;
+      const int o = old_row[static_cast<size_t>(TAG[i])];
+      if (o < 0) continue;
+      const int q0 = old_first[static_cast<size_t>(o)], q1 = old_first[static_cast<size_t>(o) + 1];
       for (int q = first[i]; q < first[i + 1]; ++q) {
-        uint64_t key = (static_cast<uint64_t>(p.tag[i]) << 32) | static_cast<uint64_t>(p.tag[nbr[q]]);
-        auto it = std::lower_bound(old_keys.begin(), old_keys.end(), std::make_pair(key, -1));
-        if (it == old_keys.end() || it->first != key) continue;
-        std::copy_n(old_hist.begin() + static_cast<long>(it->second) * hsize, hsize,
-                    hist.begin() + static_cast<long>(q) * hsize);
-        touch[q] = 1;
+        const int64_t tj = old_jtags_[static_cast<size_t>(q)];
+        for (int r = q0; r < q1; ++r) {
+          if (old_ptags[static_cast<size_t>(r)] != tj) continue;
+          const double* h = old_hist.data() + static_cast<size_t>(r) * hs;
+          bool keep = static_cast<size_t>(r) < old_touch.size() && old_touch[static_cast<size_t>(r)];
+          for (int k = 0; k < hs && !keep; ++k) keep = h[k] != 0.0;
+          if (keep) {
+            std::copy_n(h, hs, hist.data() + static_cast<size_t>(q) * hs);
+            touch[static_cast<size_t>(q)] = 1;
+          }
+          break;
+        }
       }
+    }
   }
   xh_ = p.x; yh_ = p.y; zh_ = p.z;
   valid_ = true;

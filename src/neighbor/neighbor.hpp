@@ -68,7 +68,10 @@ class NeighborList {
   int cdim_ = 0, cK_ = 0;
   par::CrossTerms cross_;
   std::vector<double> xh_, yh_, zh_;  // positions at the last build
-  std::vector<int> cell_head_, cell_next_;
+  // Build buffers, kept between builds: cell of each particle (and its 3 cell coordinates), the
+  // particles of cell c at cell_list_[cell_start_[c] .. cell_start_[c + 1]), one row buffer a thread.
+  std::vector<int> cell_of_, pc_, cell_start_, cell_list_;
+  std::vector<std::vector<int>> row_bufs_;
   std::vector<int64_t> old_tags_, old_jtags_;  // tags of the rows and partners at the last build
 };
 
