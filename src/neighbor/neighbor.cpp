@@ -108,35 +108,16 @@ bool NeighborList::needs_build(const Simulation& sim) const {
   return build != 0;
 }
 
-namespace {
-// The lowest 21 bits of v, spread to every third bit (bit k -> bit 3k): one coordinate of a 3D
-// Morton key.
-uint64_t spread3(uint64_t v) {
-  v &= 0x1fffff;
-  v = (v | v << 32) & 0x1f00000000ffffull;
-  v = (v | v << 16) & 0x1f0000ff0000ffull;
-  v = (v | v << 8) & 0x100f00f00f00f00full;
-  v = (v | v << 4) & 0x10c30c30c30c30c3ull;
-  v = (v | v << 2) & 0x1249249249249249ull;
-  return v;
-}
-}  // namespace
-
 void NeighborList::spatial_sort(Simulation& sim, double cell) {
   auto& p = sim.particles;
   size_t n = p.size();
   double lo[3] = {1e300, 1e300, 1e300};
   for (size_t i = 0; i < n; ++i) { lo[0] = std::min(lo[0], p.x[i]); lo[1] = std::min(lo[1], p.y[i]); lo[2] = std::min(lo[2], p.z[i]); }
-  // 2D: cells row by row (a stencil's three rows are close in memory). 3D: cells in Morton (Z)
-  // order, since row by row a stencil's three layers lie a whole layer of cells apart, which for a
-  // large packing is more than the caches hold; in Morton order most neighbours are near in memory
-  // and a chunk of consecutive particles (core/chunks.hpp) is a compact block.
-  const bool morton = sim.domain.dimension == 3;
   std::vector<uint64_t> key(n);
   for (size_t i = 0; i < n; ++i) {
     uint64_t cx = static_cast<uint64_t>((p.x[i] - lo[0]) / cell), cy = static_cast<uint64_t>((p.y[i] - lo[1]) / cell),
              cz = static_cast<uint64_t>((p.z[i] - lo[2]) / cell);
-    key[i] = morton ? (spread3(cz) << 2) | (spread3(cy) << 1) | spread3(cx) : (cz << 42) | (cy << 21) | cx;
+    key[i] = (cz << 42) | (cy << 21) | cx;
   }
   std::vector<int> order(n);
   std::iota(order.begin(), order.end(), 0);

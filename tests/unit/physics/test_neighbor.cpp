@@ -2,7 +2,6 @@
 // same list for any thread count, and contact history carried over a rebuild that reorders the
 // particles (keyed by tag pair).
 #include <algorithm>
-#include <array>
 #include <map>
 #include <random>
 #include <set>
@@ -163,47 +162,6 @@ TEST_P(NeighborCase, HistoryFollowsTheTagPairThroughAReorderingRebuild) {
       }
     }
   EXPECT_GT(carried, kept.size() - 20);
-}
-
-// The spatial sort of the first build: cells in Morton order in 3D (bit by bit: z y x of each bit
-// level, most significant first), row by row in 2D. One particle in the middle of each cell of a
-// 5 x 6 x 7 grid (cell size 2 r + skin), added in a shuffled order.
-TEST(NeighborSort, ThreeDimensionsInMortonOrderTwoRowByRow) {
-  for (int dim : {2, 3}) {
-    auto sim = make_sim(dim, -1.0, 1.0);
-    const double r = 0.01, skin = 0.002, cell = 2 * r + skin;
-    const int nx = 5, ny = 6, nz = dim == 3 ? 7 : 1;
-    std::vector<std::array<int, 3>> cells;
-    for (int z = 0; z < nz; ++z)
-      for (int y = 0; y < ny; ++y)
-        for (int x = 0; x < nx; ++x) cells.push_back({x, y, z});
-    std::mt19937_64 g(9);
-    std::shuffle(cells.begin(), cells.end(), g);
-    // Cell c's particle at (c + 0.8) cell, the lowest at 0.5 cell: 0.3 cell from every cell face of
-    // the sort's grid, which starts at the lowest position.
-    auto at = [&](int c) { return (c == 0 ? 0.5 : c + 0.8) * cell; };
-    for (const auto& c : cells) add(*sim, at(c[0]), at(c[1]), dim == 3 ? at(c[2]) : 0.0, r, 2500);
-    sim->neighbor.skin = skin;
-    sim->neighbor.build(*sim);
-    const auto& p = sim->particles;
-    // The sort's cells start at the lowest particle position (as in the engine).
-    double lo[3] = {1e300, 1e300, 1e300};
-    for (size_t i = 0; i < p.size(); ++i) {
-      lo[0] = std::min(lo[0], p.x[i]); lo[1] = std::min(lo[1], p.y[i]); lo[2] = std::min(lo[2], p.z[i]);
-    }
-    auto key = [&](size_t i) {
-      const uint64_t c[3] = {static_cast<uint64_t>((p.x[i] - lo[0]) / cell),
-                             static_cast<uint64_t>((p.y[i] - lo[1]) / cell),
-                             static_cast<uint64_t>((p.z[i] - lo[2]) / cell)};
-      if (dim == 2) return (c[1] << 21) | c[0];
-      uint64_t k = 0;
-      for (int b = 20; b >= 0; --b)
-        for (int d = 2; d >= 0; --d) k = (k << 1) | ((c[d] >> b) & 1);
-      return k;
-    };
-    ASSERT_EQ(p.size(), cells.size());
-    for (size_t i = 1; i < p.size(); ++i) EXPECT_LT(key(i - 1), key(i)) << dim << "D, particle " << i;
-  }
 }
 
 INSTANTIATE_TEST_SUITE_P(Dim, NeighborCase,
