@@ -12,6 +12,7 @@ Run: /usr/bin/python3 tests/decks/test_examples.py path/to/cleave
 """
 import csv
 import os
+import re
 import subprocess
 import sys
 import tempfile
@@ -62,6 +63,29 @@ def main():
                 worst = max(abs(t["ebalance"][i]) / wb[i] for i in range(len(wb)) if wb[i] > 1e-3 * max(wb))
                 check(f"{a}: energy balance within 1 %", worst < 0.01, f"{worst:.4f}")
                 check(f"{a}: run passed its peak", t["v_stress"][-1] < 0.7 * max(t["v_stress"]), "")
+        # The time step: `timestep auto ${dt_safety}`, 0.8 of the critical one by default (the quick set),
+        # 1.0 from red_sandstone_calibrated.yaml, and the command line wins over both.
+        def dt_ratio(log_text):
+            m = re.search(r"timestep auto: critical ([0-9.e+-]+) s, using ([0-9.e+-]+) s", log_text)
+            return float(m.group(2)) / float(m.group(1)) if m else None
+        if r.returncode == 0:
+            check("quick set: timestep auto 0.8", abs(dt_ratio(open(os.path.join(tmp, "a0", "log.cleave")).read())
+                                                      - 0.8) < 1e-5, "")
+        short = os.path.join(tmp, "in.ucs_short")
+        with open(os.path.join(ROOT, "examples", "ucs_flaw", "in.ucs")) as f:
+            deck = f.read()
+        check("ucs deck has one run 2000000", deck.count("run          2000000") == 1, "")
+        with open(short, "w") as f:
+            f.write(deck.replace("run          2000000", "run          10"))
+        for extra, want in ((["-var", "params", "red_sandstone_calibrated.yaml"], 1.0),
+                            (["-var", "params", "red_sandstone_calibrated.yaml", "-var", "dt_safety", "0.5"], 0.5)):
+            d = tempfile.mkdtemp(dir=tmp)
+            r2 = subprocess.run([cleave, "-in", short, "-var", "alpha", "intact", "-var", "res", "quick", "-screen",
+                                 "none"] + extra, cwd=d, capture_output=True, text=True, timeout=600,
+                                env=dict(os.environ, OMP_NUM_THREADS="1"))
+            got = dt_ratio(open(os.path.join(d, "log.cleave")).read()) if r2.returncode == 0 else None
+            check(f"timestep auto {want} with {' '.join(extra)}", got is not None and abs(got - want) < 1e-5,
+                  f"{got} {r2.stderr[-500:]}")
         bz = os.path.join(tmp, "brazilian")
         os.makedirs(bz)
         r = subprocess.run([cleave, "-in", os.path.join(ROOT, "examples", "brazilian", "in.brazilian"), "-var", "res",
