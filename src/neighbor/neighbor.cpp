@@ -143,13 +143,14 @@ void NeighborList::build(Simulation& sim) {
 
   // The old list stays as it was (rows by the old order, partners by tag) until the new one has
   // taken over the history of its pairs.
-  std::vector<int> old_first, old_nbr;
+  // (The old partner indices are not needed: partners are matched by tag.)
+  std::vector<int> old_first;
   std::vector<double> old_hist;
   std::vector<char> old_touch;
   std::vector<int64_t> old_rtags, old_ptags;
   const bool carry = hsize > 0 && !nbr.empty() && first.size() >= 2;
   if (carry) {
-    old_first.swap(first); old_nbr.swap(nbr); old_hist.swap(hist); old_touch.swap(touch);
+    old_first.swap(first); old_hist.swap(hist); old_touch.swap(touch);
     old_rtags.swap(old_tags_); old_ptags.swap(old_jtags_);
   }
 
