@@ -26,7 +26,6 @@
 //   rate C eps0: strengths scale by 1 + C ln(max(1, |dUn/dt| / (L eps0))), L = R_a + R_b, the bond's
 //     normal strain rate (rate_dependence effect: stronger at faster loading).
 #include <algorithm>
-#include <bit>
 #include <cmath>
 #include <numbers>
 #include <set>
@@ -35,6 +34,7 @@
 
 #include "bond/bond_util.hpp"
 #include "core/chunks.hpp"
+#include "core/simd.hpp"
 
 namespace cleave {
 namespace {
@@ -403,24 +403,12 @@ class BondParallel : public BondStyle {
     return 0;
   }
 
-  // The same 2D law over a block of bonds as one loop the compiler vectorises (several bonds per
-  // instruction: the kernel is bound by the latency of its square roots and divisions, not by memory).
+  // The same 2D law over a block of bonds, W bonds at a time (core/simd.hpp: two lanes in the portable
+  // SSE2 build, four with AVX, eight with AVX-512; the remainder one at a time, with the same bits).
   // Everything is computed for every bond and selected, nothing branches: open microcracks, broken
   // bonds and failures are masks. A failed bond gets its mode in fail[k] and keeps its loads in the
   // state; kernel() then takes its strain energy and clears it (rare, scalar). Not for periodic
   // x or y (minimum image) or the rate effect (a logarithm): those take bond_2d().
-  // c ? a : b. Where the loop can vectorise (AVX2/AVX-512 builds, -DCLEAVE_NATIVE) as bit
-  // operations, the same bits, which the compiler cannot turn back into a branch (and then into
-  // conditional stores, which stop the vectoriser). The portable build cannot vectorise the loop
-  // anyway (no gather in SSE2), and there the bit operations in scalar code cost about 15 %.
-  static double sel(bool c, double a, double b) {
-#if defined(__AVX2__) || defined(__AVX512F__)
-    const uint64_t m = 0 - static_cast<uint64_t>(c);
-    return std::bit_cast<double>((std::bit_cast<uint64_t>(a) & m) | (std::bit_cast<uint64_t>(b) & ~m));
-#else
-    return c ? a : b;
-#endif
-  }
   struct Block2D {
     const double* __restrict x;
     const double* __restrict y;
@@ -436,118 +424,128 @@ class BondParallel : public BondStyle {
     char* __restrict fail;
     double* __restrict e;  // per-bond stored energy (Tally)
   };
-  template <bool Tally>
-  static double block_2d(const Block2D& B, size_t lo, size_t hi, double dt, double beta, double tan_phi,
-                          int& nfail) {
-    double stored = 0, nf = 0;
-    const double hd = 0.5 * dt;
-    const bool upd = dt != 0;
-    // The arrays as local restrict pointers: read through the struct, every store (fail[] is char,
-    // which may alias anything) would make the compiler reload them, and the loop would not vectorise.
-    const double* __restrict X = B.x;
-    const double* __restrict Y = B.y;
-    const double* __restrict VX = B.vx;
-    const double* __restrict VY = B.vy;
-    const double* __restrict WZ = B.wz;
-    const double* __restrict R = B.r;
-    const int* __restrict IA = B.ia;
-    const int* __restrict IB = B.ib;
-    const char* __restrict BROKEN = B.broken;
-    double* __restrict STATE = B.state;
-    double* __restrict FO = B.f;
-    char* __restrict FAIL = B.fail;
-    double* __restrict EB = B.e;
-    // The failure count is a sum of small integers (exact in any order). The stored energy is kept
-    // per bond and summed in bond order after the loop: a SIMD reduction would add it lane by lane,
-    // and builds for different vector widths would then differ in the last bits.
-#pragma omp simd reduction(+ : nf)
-    for (size_t k = lo; k < hi; ++k) {
-      double* s = STATE + k * NSLOT2;
-      double* f = FO + k * 4;
-      const int a = IA[k], b = IB[k];
-      const double dx = X[b] - X[a], dy = Y[b] - Y[a];
-      const double Ra = R[a], Rb = R[b];
-      const double dist = std::sqrt(dx * dx + dy * dy);
-      const double dvx = VX[b] - VX[a], dvy = VY[b] - VY[a];
-      const double mx = dx - hd * dvx, my = dy - hd * dvy;
-      const double lm = std::sqrt(mx * mx + my * my);
-      // (Divisions are unconditional: a branch would stop the vectoriser. 1/dist is its own
-      // division, so that the set-up evaluation of a restarted run, where lm = dist, finds the
-      // very same normal.)
-      const double inv = 1.0 / dist, invm = 1.0 / lm;
-      const double nx = sel(dist > 0, dx * inv, 1.0), ny = sel(dist > 0, dy * inv, 0.0);
-      const double la = 0.5 * (Ra - Rb + dist);
-      const double nmx = sel(lm > 0, mx * invm, nx), nmy = sel(lm > 0, my * invm, ny);
-      const double lam = 0.5 * (Ra - Rb + lm);
-      const double W = WZ[b] * (lam - lm) - WZ[a] * lam;
-      const double vrx = dvx - W * nmy, vry = dvy + W * nmx;
-      const double vrn = vrx * nmx + vry * nmy;
-      const double kn = s[KN], A = s[AREA], ka = kn * A;
-      const bool open = s[APERT] > 0;
-      const bool gone = BROKEN[k] != 0;
-
-      // an open microcrack: compression only, once closed
-      const double un = s[UN] + sel(open & !gone & upd, dt * vrn, 0.0);
-      const double gap = un + s[APERT];
-      const double Fc = ka * sel(gap < 0.0, gap, 0.0);  // std::min(0.0, gap)
-
-      // the parallel bond
-      const double tx = -ny, ty = nx;
-      double n0x = s[NX], n0y = s[NY];
-      const bool fresh = (n0x == 0) & (n0y == 0);
-      n0x = sel(fresh, nx, n0x);
-      n0y = sel(fresh, ny, n0y);
-      const double Fsx0 = s[FSX], Fsy0 = s[FSY];
-      const double fs0 = sel(n0x * nx + n0y * ny > -0.5, n0x * Fsy0 - n0y * Fsx0, Fsx0 * tx + Fsy0 * ty);
-      const double dun = dt * vrn;
-      const double inc_t = dt * (vrx * tx + vry * ty) - dun * (nmx * tx + nmy * ty);
-      const double fs = fs0 - s[KS] * A * inc_t;
-      const double Fsx = sel(upd, fs * tx, Fsx0), Fsy = sel(upd, fs * ty, Fsy0);
-      const double Fn = s[FN] + ka * dun;
-      const double Mz = s[MBZ] - kn * s[INER] * dt * (WZ[b] - WZ[a]);
-
-      // The strength tests multiplied through by A > 0 and I > 0, so that they need no division:
-      //   sigma = Fn/A + beta |Mz| R/I >= sigma_c   <=>  Fn I + beta |Mz| R A >= sigma_c A I
-      //   tau = |Fs|/A >= tau_c - (Fn/A) tan(phi)  <=>  |Fs| >= tau_c A - Fn tan(phi)
-      // In a step the shear force is fs t with |t| = 1, so |Fs| = |fs| (the square root only at the
-      // set-up evaluation, which keeps the stored force).
-      const double I = s[INER];
-      const double fs_abs = sel(upd, std::abs(fs), std::sqrt(Fsx0 * Fsx0 + Fsy0 * Fsy0));
-      // tension first, then shear (CrackMode: 1 tensile, 2 shear)
-      const bool ten = Fn * I + beta * std::abs(Mz) * s[RAD] * A >= s[SIGC] * A * I,
-                 shr = fs_abs >= s[TAUC] * A - Fn * tan_phi;
-      const bool skip = open | gone;
-      const int mode = skip ? 0 : (ten ? 1 : (shr ? 2 : 0));
-      // State: a broken bond's loads stay cleared, an open microcrack carries only its closure force.
-      // Every slot is stored unconditionally, never "the old value unless": the compiler would turn
-      // that into a conditional store, which stops the vectoriser. (A broken bond's normal follows
-      // its pair; nothing reads it.)
-      s[UN] = un;
-      s[FN] = sel(gone, 0.0, sel(open, Fc, Fn));
-      s[FSX] = sel(skip, 0.0, Fsx);
-      s[FSY] = sel(skip, 0.0, Fsy);
-      s[MBZ] = sel(skip, 0.0, Mz);
-      s[NX] = nx;
-      s[NY] = ny;
-      const bool zero = gone | (mode != 0);
-      const double fs_t = Fsx * tx + Fsy * ty;
-      const double Fx = sel(open, -Fc * nx, -Fn * nx + Fsx), Fy = sel(open, -Fc * ny, -Fn * ny + Fsy);
-      f[0] = sel(zero, 0.0, Fx);
-      f[1] = sel(zero, 0.0, Fy);
-      f[2] = sel(zero | open, 0.0, -la * fs_t - Mz);
-      f[3] = sel(zero | open, 0.0, (la - dist) * fs_t + Mz);
-      FAIL[k] = static_cast<char>(mode);
-      nf += static_cast<double>(mode != 0);
-      if constexpr (Tally) {
-        const double ksa = s[KS] * A, kb = kn * s[INER];
-        const double e_pb = 0.5 * (Fn * Fn / ka + (Fsx * Fsx + Fsy * Fsy) / ksa + Mz * Mz / kb);
-        const double e_mc = 0.5 * Fc * Fc / ka;
-        EB[k] = sel(zero, 0.0, sel(open, e_mc, e_pb));
-      }
+  // Bonds k .. k + W - 1; returns how many of them failed.
+  template <int W, bool Tally, bool Cracks>
+  static int lanes_2d(const Block2D& B, size_t k, double dt, double beta, double tan_phi) {
+    using namespace simd;
+    using D = Vd<W>;
+    using M = Vm<W>;
+    double* s[W];
+    double* f[W];
+    for (int l = 0; l < W; ++l) {
+      s[l] = B.state + (k + l) * NSLOT2;
+      f[l] = B.f + (k + l) * 4;
     }
+    const int* ia = B.ia + k;
+    const int* ib = B.ib + k;
+    const double hd = 0.5 * dt;
+    const M upd = mask<W>(dt != 0);
+    const D dx = gather<W>(B.x, ib) - gather<W>(B.x, ia), dy = gather<W>(B.y, ib) - gather<W>(B.y, ia);
+    const D Ra = gather<W>(B.r, ia), Rb = gather<W>(B.r, ib);
+    const D dist = simd::sqrt<W>(dx * dx + dy * dy);
+    const D dvx = gather<W>(B.vx, ib) - gather<W>(B.vx, ia), dvy = gather<W>(B.vy, ib) - gather<W>(B.vy, ia);
+    const D mx = dx - hd * dvx, my = dy - hd * dvy;
+    const D lm = simd::sqrt<W>(mx * mx + my * my);
+    // (1/dist is its own division, so that the set-up evaluation of a restarted run, where
+    // lm = dist, finds the very same normal.)
+    const D inv = 1.0 / dist, invm = 1.0 / lm;
+    const M pos = dist > 0.0, posm = lm > 0.0;
+    const D nx = sel<W>(pos, dx * inv, 1.0), ny = keep<W>(pos, dy * inv);
+    const D la = 0.5 * (Ra - Rb + dist);
+    const D nmx = sel<W>(posm, mx * invm, nx), nmy = sel<W>(posm, my * invm, ny);
+    const D lam = 0.5 * (Ra - Rb + lm);
+    const D wa = gather<W>(B.wz, ia), wb = gather<W>(B.wz, ib);
+    const D Wr = wb * (lam - lm) - wa * lam;
+    const D vrx = dvx - Wr * nmy, vry = dvy + Wr * nmx;
+    const D vrn = vrx * nmx + vry * nmy;
+    const D kn = field<W>(s, KN), A = field<W>(s, AREA), ka = kn * A;
+    // (Without microcracks in the store, open is false in every lane and its terms fold away.)
+    const D apert = Cracks ? field<W>(s, APERT) : broadcast<W>(0.0);
+    const M open = Cracks ? apert > 0.0 : mask<W>(false);
+    M gone;
+    for (int l = 0; l < W; ++l) gone[l] = B.broken[k + l] != 0 ? -1 : 0;
+
+    // an open microcrack: compression only, once closed
+    const D un = Cracks ? field<W>(s, UN) + keep<W>(open & ~gone & upd, dt * vrn) : broadcast<W>(0.0);
+    const D gap = un + apert;
+    const D Fc = ka * keep<W>(gap < 0.0, gap);  // std::min(0.0, gap)
+
+    // the parallel bond
+    const D tx = -ny, ty = nx;
+    D n0x = field<W>(s, NX), n0y = field<W>(s, NY);
+    const M fresh = (n0x == 0.0) & (n0y == 0.0);
+    n0x = sel<W>(fresh, nx, n0x);
+    n0y = sel<W>(fresh, ny, n0y);
+    const D Fsx0 = field<W>(s, FSX), Fsy0 = field<W>(s, FSY);
+    const D fs0 = sel<W>(n0x * nx + n0y * ny > -0.5, n0x * Fsy0 - n0y * Fsx0, Fsx0 * tx + Fsy0 * ty);
+    const D dun = dt * vrn;
+    const D inc_t = dt * (vrx * tx + vry * ty) - dun * (nmx * tx + nmy * ty);
+    const D fs = fs0 - field<W>(s, KS) * A * inc_t;
+    const D Fsx = sel<W>(upd, fs * tx, Fsx0), Fsy = sel<W>(upd, fs * ty, Fsy0);
+    const D Fn = field<W>(s, FN) + ka * dun;
+    const D I = field<W>(s, INER);
+    const D Mz = field<W>(s, MBZ) - kn * I * dt * (wb - wa);
+
+    // The strength tests multiplied through by A > 0 and I > 0, so that they need no division:
+    //   sigma = Fn/A + beta |Mz| R/I >= sigma_c   <=>  Fn I + beta |Mz| R A >= sigma_c A I
+    //   tau = |Fs|/A >= tau_c - (Fn/A) tan(phi)  <=>  |Fs| >= tau_c A - Fn tan(phi)
+    // In a step the shear force is fs t with |t| = 1, so |Fs| = |fs| (the square root only at the
+    // set-up evaluation, which keeps the stored force).
+    const D fs_abs = sel<W>(upd, simd::abs<W>(fs), simd::sqrt<W>(Fsx0 * Fsx0 + Fsy0 * Fsy0));
+    const M ten = Fn * I + beta * simd::abs<W>(Mz) * field<W>(s, RAD) * A >= field<W>(s, SIGC) * A * I,
+            shr = fs_abs >= field<W>(s, TAUC) * A - Fn * tan_phi;
+    const M skip = open | gone;
+    const M brk = ~skip & (ten | shr);  // fails at this step
+    // State: a broken bond's loads stay cleared, an open microcrack carries only its closure force.
+    // (A broken bond's normal follows its pair; nothing reads it.)
+    if constexpr (Cracks) simd::put<W>(s, UN, un);
+    simd::put<W>(s, FN, drop<W>(gone, sel<W>(open, Fc, Fn)));
+    simd::put<W>(s, FSX, drop<W>(skip, Fsx));
+    simd::put<W>(s, FSY, drop<W>(skip, Fsy));
+    simd::put<W>(s, MBZ, drop<W>(skip, Mz));
+    simd::put<W>(s, NX, nx);
+    simd::put<W>(s, NY, ny);
+    const M zero = gone | brk;
+    const D fs_t = Fsx * tx + Fsy * ty;
+    const D Fx = sel<W>(open, -Fc * nx, -Fn * nx + Fsx), Fy = sel<W>(open, -Fc * ny, -Fn * ny + Fsy);
+    simd::put<W>(f, 0, drop<W>(zero, Fx));
+    simd::put<W>(f, 1, drop<W>(zero, Fy));
+    simd::put<W>(f, 2, drop<W>(zero | open, -la * fs_t - Mz));
+    simd::put<W>(f, 3, drop<W>(zero | open, (la - dist) * fs_t + Mz));
+    // Failures are rare: the mode (tension first, then shear; CrackMode 1 tensile, 2 shear) only
+    // when a lane fails.
+    int nf = 0;
+    if (simd::any<W>(brk)) [[unlikely]] {
+      for (int l = 0; l < W; ++l) {
+        const int mode = brk[l] ? (ten[l] ? 1 : 2) : 0;
+        B.fail[k + l] = static_cast<char>(mode);
+        nf += mode != 0;
+      }
+    } else {
+      for (int l = 0; l < W; ++l) B.fail[k + l] = 0;
+    }
+    if constexpr (Tally) {
+      const D ksa = field<W>(s, KS) * A, kb = kn * I;
+      const D e_pb = 0.5 * (Fn * Fn / ka + (Fsx * Fsx + Fsy * Fsy) / ksa + Mz * Mz / kb);
+      const D e_mc = 0.5 * Fc * Fc / ka;
+      const D eb = drop<W>(zero, sel<W>(open, e_mc, e_pb));
+      for (int l = 0; l < W; ++l) B.e[k + l] = eb[l];
+    }
+    return nf;
+  }
+  template <bool Tally, bool Cracks>
+  static double block_2d(const Block2D& B, size_t lo, size_t hi, double dt, double beta, double tan_phi,
+                         int& nfail) {
+    constexpr int W = simd::kLanes;
+    int nf = 0;
+    size_t k = lo;
+    for (; k + W <= hi; k += W) nf += lanes_2d<W, Tally, Cracks>(B, k, dt, beta, tan_phi);
+    for (; k < hi; ++k) nf += lanes_2d<1, Tally, Cracks>(B, k, dt, beta, tan_phi);
+    nfail = nf;
+    // The stored energy is kept per bond and summed in bond order (the same bits for any W).
+    double stored = 0;
     if constexpr (Tally)
-      for (size_t k = lo; k < hi; ++k) stored += EB[k];
-    nfail = static_cast<int>(nf);
+      for (size_t q = lo; q < hi; ++q) stored += B.e[q];
     return stored;
   }
 
@@ -578,10 +576,20 @@ class BondParallel : public BondStyle {
       const Block2D blk{p.x.data(), p.y.data(), p.vx.data(), p.vy.data(), p.wz.data(), p.radius.data(),
                         B.ia.data(), B.ib.data(), broken, B.state.data(), fb, fail, eb};
       const double beta = beta_;
+      // Whether any bond is an open microcrack, found again at each run's set-up (bonds may have been
+      // created or read since) and whenever the number of bonds changed.
+      if (!update || nb != open_scanned_) {
+        has_open_ = false;
+        for (size_t k = 0; k < nb && !has_open_; ++k) has_open_ = B.st(k)[APERT] > 0;
+        open_scanned_ = nb;
+      }
+      const bool cracks = has_open_;
       par::chunk_reduce<2>(chunks, B.chunk_bounds(), scratch_, [&](size_t lo, size_t hi, double* sm) {
         int nf = 0;
-        sm[0] += tally ? block_2d<true>(blk, lo, hi, dt, beta, tan_phi_, nf)
-                       : block_2d<false>(blk, lo, hi, dt, beta, tan_phi_, nf);
+        sm[0] += tally ? (cracks ? block_2d<true, true>(blk, lo, hi, dt, beta, tan_phi_, nf)
+                                 : block_2d<true, false>(blk, lo, hi, dt, beta, tan_phi_, nf))
+                       : (cracks ? block_2d<false, true>(blk, lo, hi, dt, beta, tan_phi_, nf)
+                                 : block_2d<false, false>(blk, lo, hi, dt, beta, tan_phi_, nf));
         sm[1] += nf;
         B.scatter_forces(parts, D, lo, hi);
       }, cross, sums);
@@ -640,6 +648,8 @@ class BondParallel : public BondStyle {
 
   std::vector<double> scratch_;
   std::vector<double> ebuf_;
+  bool has_open_ = true;
+  size_t open_scanned_ = 0;
   double emod_ = 0, kratio_ = 0;
   StrengthDist ten_, shr_;
   bool has_cohesion_ = false;

@@ -18,6 +18,7 @@
 #include <cmath>
 
 #include "core/parallel.hpp"
+#include "core/simd.hpp"
 #include "core/simulation.hpp"
 
 namespace cleave {
@@ -102,6 +103,113 @@ class FixNVESphere : public Fix {
           tx(p.tx.data()), ty(p.ty.data()), tz(p.tz.data()), mass(p.mass.data()), inertia(p.inertia.data()) {}
   };
 
+  // Particles i .. i + W - 1 (core/simd.hpp: the lanes are independent, and a lane's arithmetic is the
+  // scalar arithmetic, so W = 1 and W = simd::kLanes give the same bits). Particles this fix does
+  // not move (inverse 0) keep their state: every store is a select of the old value. The damping
+  // work is subtracted lane by lane in particle order, as a loop over single particles would.
+  template <bool D2, int W>
+  static void first_lanes(const Arrays& A, const double* inv, const double* fd, size_t i, double dt,
+                          double& ed) {
+    using namespace simd;
+    using V = Vd<W>;
+    const V im = strided<W>(inv + 2 * i, 2), ii = strided<W>(inv + 2 * i + 1, 2);
+    const Vm<W> on = im != 0.0;
+    V fx = load<W>(A.fx + i), fy = load<W>(A.fy + i), tz = load<W>(A.tz + i);
+    V fz = broadcast<W>(0.0), tx = fz, ty = fz;
+    if constexpr (!D2) { fz = load<W>(A.fz + i); tx = load<W>(A.tx + i); ty = load<W>(A.ty + i); }
+    V g0, g1, g2, g3, g4, g5;
+    if (fd) {
+      const double* g = fd + 6 * i;
+      g0 = strided<W>(g, 6); g1 = strided<W>(g + 1, 6); g5 = strided<W>(g + 5, 6);
+      fx += g0; fy += g1; tz += g5;
+      if constexpr (!D2) {
+        g2 = strided<W>(g + 2, 6); g3 = strided<W>(g + 3, 6); g4 = strided<W>(g + 4, 6);
+        fz += g2; tx += g3; ty += g4;
+      }
+    }
+    const V vx0 = load<W>(A.vx + i), vy0 = load<W>(A.vy + i), wz0 = load<W>(A.wz + i);
+    const V vx = vx0 + im * fx, vy = vy0 + im * fy, wz = wz0 + ii * tz;
+    store<W>(A.vx + i, sel<W>(on, vx, vx0));
+    store<W>(A.vy + i, sel<W>(on, vy, vy0));
+    store<W>(A.wz + i, sel<W>(on, wz, wz0));
+    V vz = broadcast<W>(0.0), wx = vz, wy = vz;
+    if constexpr (!D2) {  // (in 2D they stay 0: no stores)
+      const V vz0 = load<W>(A.vz + i), wx0 = load<W>(A.wx + i), wy0 = load<W>(A.wy + i);
+      vz = vz0 + im * fz; wx = wx0 + ii * tx; wy = wy0 + ii * ty;
+      store<W>(A.vz + i, sel<W>(on, vz, vz0));
+      store<W>(A.wx + i, sel<W>(on, wx, wx0));
+      store<W>(A.wy + i, sel<W>(on, wy, wy0));
+    }
+    if (fd) {
+      V w = g0 * vx + g1 * vy + g5 * wz;
+      if constexpr (!D2) w += g2 * vz + g3 * wx + g4 * wy;
+      const V dw = keep<W>(on, 0.5 * dt * w);  // (ed - 0 is ed: an idle lane adds nothing)
+      for (int l = 0; l < W; ++l) ed -= dw[l];
+    }
+    const V x0 = load<W>(A.x + i), y0 = load<W>(A.y + i);
+    store<W>(A.x + i, sel<W>(on, x0 + dt * vx, x0));
+    store<W>(A.y + i, sel<W>(on, y0 + dt * vy, y0));
+    if constexpr (!D2) {
+      const V z0 = load<W>(A.z + i);
+      store<W>(A.z + i, sel<W>(on, z0 + dt * vz, z0));
+    }
+  }
+
+  // The damping component -alpha |F| sign(v) - c v of W lanes (damp() above, lane by lane).
+  template <int W>
+  static simd::Vd<W> damp_lanes(double alpha, simd::Vd<W> c, simd::Vd<W> F, simd::Vd<W> v) {
+    using namespace simd;
+    const Vd<W> sg = keep<W>(v > 0.0, broadcast<W>(1.0)) - keep<W>(v < 0.0, broadcast<W>(1.0));
+    return -alpha * simd::abs<W>(F) * sg - c * v;
+  }
+
+  template <bool D2, int W>
+  static void second_lanes(const Arrays& A, const double* inv, double* fd, size_t i, double dth, double alpha,
+                           double gamma, bool viscous, double& ed) {
+    using namespace simd;
+    using V = Vd<W>;
+    const V im = strided<W>(inv + 2 * i, 2), ii = strided<W>(inv + 2 * i + 1, 2);
+    const Vm<W> on = im != 0.0;
+    V fx = load<W>(A.fx + i), fy = load<W>(A.fy + i), tz = load<W>(A.tz + i);
+    V fz = broadcast<W>(0.0), tx = fz, ty = fz;
+    if constexpr (!D2) { fz = load<W>(A.fz + i); tx = load<W>(A.tx + i); ty = load<W>(A.ty + i); }
+    const V vx = load<W>(A.vx + i), vy = load<W>(A.vy + i), wz = load<W>(A.wz + i);
+    V vz = broadcast<W>(0.0), wx = vz, wy = vz;
+    if constexpr (!D2) { vz = load<W>(A.vz + i); wx = load<W>(A.wx + i); wy = load<W>(A.wy + i); }
+    if (fd) {  // new damping forces from these forces and the half-step velocities, then their work
+      double* g = fd + 6 * i;
+      const V gm = viscous ? gamma * load<W>(A.mass + i) : broadcast<W>(0.0),
+              gi = viscous ? gamma * load<W>(A.inertia + i) : broadcast<W>(0.0);
+      const V g0 = damp_lanes<W>(alpha, gm, fx, vx), g1 = damp_lanes<W>(alpha, gm, fy, vy),
+              g5 = damp_lanes<W>(alpha, gi, tz, wz);
+      // (a particle this fix does not move gets no damping force)
+      put_strided<W>(g, 6, keep<W>(on, g0));
+      put_strided<W>(g + 1, 6, keep<W>(on, g1));
+      put_strided<W>(g + 5, 6, keep<W>(on, g5));
+      V w = g0 * vx + g1 * vy + g5 * wz;
+      fx += g0; fy += g1; tz += g5;
+      if constexpr (!D2) {  // (in 2D slots 2-4 are 0 since set-up)
+        const V g2 = damp_lanes<W>(alpha, gm, fz, vz), g3 = damp_lanes<W>(alpha, gi, tx, wx),
+                g4 = damp_lanes<W>(alpha, gi, ty, wy);
+        put_strided<W>(g + 2, 6, keep<W>(on, g2));
+        put_strided<W>(g + 3, 6, keep<W>(on, g3));
+        put_strided<W>(g + 4, 6, keep<W>(on, g4));
+        w += g2 * vz + g3 * wx + g4 * wy;
+        fz += g2; tx += g3; ty += g4;
+      }
+      const V dw = keep<W>(on, dth * w);
+      for (int l = 0; l < W; ++l) ed -= dw[l];
+    }
+    store<W>(A.vx + i, sel<W>(on, vx + im * fx, vx));
+    store<W>(A.vy + i, sel<W>(on, vy + im * fy, vy));
+    store<W>(A.wz + i, sel<W>(on, wz + ii * tz, wz));
+    if constexpr (!D2) {
+      store<W>(A.vz + i, sel<W>(on, vz + im * fz, vz));
+      store<W>(A.wx + i, sel<W>(on, wx + ii * tx, wx));
+      store<W>(A.wy + i, sel<W>(on, wy + ii * ty, wy));
+    }
+  }
+
   // Blocks of particles run on all threads; the damping work is summed in a fixed block order
   // (core/parallel.hpp), so the result has the same bits for any thread count.
   template <bool D2>
@@ -113,33 +221,11 @@ class FixNVESphere : public Fix {
     const Arrays A(p);
     double edamp = 0;
     par::block_reduce<1>(p.size(), scratch_, [&](size_t lo, size_t hi, double* e) {
+      constexpr int W = simd::kLanes;
       double ed = 0;
-      for (size_t i = lo; i < hi; ++i) {
-        const double im = inv[2 * i], ii = inv[2 * i + 1];
-        if (im == 0.0) continue;
-        double fx = A.fx[i], fy = A.fy[i], tz = A.tz[i];
-        double fz = D2 ? 0.0 : A.fz[i], tx = D2 ? 0.0 : A.tx[i], ty = D2 ? 0.0 : A.ty[i];
-        const double* g = fd ? fd + 6 * i : nullptr;
-        if (g) {
-          fx += g[0]; fy += g[1]; tz += g[5];
-          if (!D2) { fz += g[2]; tx += g[3]; ty += g[4]; }
-        }
-        const double vx = A.vx[i] + im * fx, vy = A.vy[i] + im * fy, wz = A.wz[i] + ii * tz;
-        A.vx[i] = vx; A.vy[i] = vy; A.wz[i] = wz;
-        double vz = 0, wx = 0, wy = 0;
-        if constexpr (!D2) {  // (in 2D they stay 0: no stores)
-          vz = A.vz[i] + im * fz; wx = A.wx[i] + ii * tx; wy = A.wy[i] + ii * ty;
-          A.vz[i] = vz; A.wx[i] = wx; A.wy[i] = wy;
-        }
-        if (g) {
-          double w = g[0] * vx + g[1] * vy + g[5] * wz;
-          if (!D2) w += g[2] * vz + g[3] * wx + g[4] * wy;
-          ed -= 0.5 * dt * w;
-        }
-        A.x[i] += dt * vx;
-        A.y[i] += dt * vy;
-        if (!D2) A.z[i] += dt * vz;
-      }
+      size_t i = lo;
+      for (; i + W <= hi; i += W) first_lanes<D2, W>(A, inv, fd, i, dt, ed);
+      for (; i < hi; ++i) first_lanes<D2, 1>(A, inv, fd, i, dt, ed);
       e[0] += ed;
     }, &edamp);
     sim.energy.damping += edamp;
@@ -156,44 +242,11 @@ class FixNVESphere : public Fix {
     const bool viscous = gamma != 0.0;  // (else mass and inertia are not read: less memory traffic)
     double edamp = 0;
     par::block_reduce<1>(p.size(), scratch_, [&](size_t lo, size_t hi, double* e) {
+      constexpr int W = simd::kLanes;
       double ed = 0;
-      for (size_t i = lo; i < hi; ++i) {
-        const double im = inv[2 * i], ii = inv[2 * i + 1];
-        if (im == 0.0) {
-          if (fd) for (int k = 0; k < 6; ++k) fd[6 * i + k] = 0;
-          continue;
-        }
-        double fx = A.fx[i], fy = A.fy[i], tz = A.tz[i];
-        double fz = D2 ? 0.0 : A.fz[i], tx = D2 ? 0.0 : A.tx[i], ty = D2 ? 0.0 : A.ty[i];
-        double vx = A.vx[i], vy = A.vy[i], wz = A.wz[i];
-        double vz = D2 ? 0.0 : A.vz[i], wx = D2 ? 0.0 : A.wx[i], wy = D2 ? 0.0 : A.wy[i];
-        if (fd) {  // new damping forces from these forces and the half-step velocities, then their work
-          double* g = fd + 6 * i;
-          const double gm = viscous ? gamma * A.mass[i] : 0.0, gi = viscous ? gamma * A.inertia[i] : 0.0;
-          const double g0 = damp(alpha, gm, fx, vx), g1 = damp(alpha, gm, fy, vy), g5 = damp(alpha, gi, tz, wz);
-          double g2 = 0, g3 = 0, g4 = 0;
-          if constexpr (!D2) {
-            g2 = damp(alpha, gm, fz, vz);
-            g3 = damp(alpha, gi, tx, wx);
-            g4 = damp(alpha, gi, ty, wy);
-          }
-          g[0] = g0; g[1] = g1; g[5] = g5;
-          if constexpr (!D2) { g[2] = g2; g[3] = g3; g[4] = g4; }  // (0 in 2D since set-up)
-          double w = g0 * vx + g1 * vy + g5 * wz;
-          if (!D2) w += g2 * vz + g3 * wx + g4 * wy;
-          ed -= dth * w;
-          fx += g0; fy += g1; tz += g5;
-          if (!D2) { fz += g2; tx += g3; ty += g4; }
-        }
-        A.vx[i] = vx + im * fx;
-        A.vy[i] = vy + im * fy;
-        A.wz[i] = wz + ii * tz;
-        if constexpr (!D2) {
-          A.vz[i] = vz + im * fz;
-          A.wx[i] = wx + ii * tx;
-          A.wy[i] = wy + ii * ty;
-        }
-      }
+      size_t i = lo;
+      for (; i + W <= hi; i += W) second_lanes<D2, W>(A, inv, fd, i, dth, alpha, gamma, viscous, ed);
+      for (; i < hi; ++i) second_lanes<D2, 1>(A, inv, fd, i, dth, alpha, gamma, viscous, ed);
       e[0] += ed;
     }, &edamp);
     sim.energy.damping += edamp;
