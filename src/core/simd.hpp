@@ -13,6 +13,7 @@
 #pragma once
 #include <cmath>
 #include <cstdint>
+#include <type_traits>
 
 #if defined(__SSE2__)
 #include <emmintrin.h>
@@ -117,18 +118,52 @@ inline Vd<W> abs(Vd<W> a) {
   return (Vd<W>)((Vm<W>)a & INT64_MAX);
 }
 
-// Whether any lane of m is set.
+// The lanes of m as bits (lane l -> bit l; movmskpd), and the value with every lane set.
 template <int W>
-inline bool any(Vm<W> m) {
+inline int bits(Vm<W> m) {
 #if defined(__SSE2__)
-  if constexpr (W == 2) return _mm_movemask_pd((__m128d)m) != 0;
+  if constexpr (W == 2) return _mm_movemask_pd((__m128d)m);
 #endif
 #if defined(__AVX__)
-  if constexpr (W == 4) return _mm256_movemask_pd((__m256d)m) != 0;
+  if constexpr (W == 4) return _mm256_movemask_pd((__m256d)m);
 #endif
-  int64_t r = 0;
-  for (int l = 0; l < W; ++l) r |= m[l];
-  return r != 0;
+  int r = 0;
+  for (int l = 0; l < W; ++l) r |= (m[l] != 0) << l;
+  return r;
+}
+template <int W>
+inline constexpr int kAll = (1 << W) - 1;
+template <int W>
+inline bool any(Vm<W> m) {
+  return bits<W>(m) != 0;
+}
+
+// Lanes set where the W bytes at p are not zero (flags stored as char).
+template <int W>
+inline Vm<W> flags(const char* p) {
+  Vm<W> r;
+  for (int l = 0; l < W; ++l) r[l] = p[l] != 0 ? -1 : 0;
+  return r;
+}
+// Whether all W bytes at p are zero.
+template <int W>
+inline bool none(const char* p) {
+  if constexpr (W == 1 || W == 2 || W == 4 || W == 8) {
+    using U = std::conditional_t<W == 1, uint8_t, std::conditional_t<W == 2, uint16_t,
+                                 std::conditional_t<W == 4, uint32_t, uint64_t>>>;
+    U u;
+    __builtin_memcpy(&u, p, W);
+    return u == 0;
+  }
+  for (int l = 0; l < W; ++l)
+    if (p[l]) return false;
+  return true;
+}
+
+// |a| with the sign of b, lane by lane (std::copysign).
+template <int W>
+inline Vd<W> copysign(Vd<W> a, Vd<W> b) {
+  return (Vd<W>)(((Vm<W>)a & INT64_MAX) | ((Vm<W>)b & INT64_MIN));
 }
 
 // Lane l from base[idx[l]] (a gather, lane by lane).

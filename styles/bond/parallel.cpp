@@ -424,8 +424,12 @@ class BondParallel : public BondStyle {
     char* __restrict fail;
     double* __restrict e;  // per-bond stored energy (Tally)
   };
-  // Bonds k .. k + W - 1; returns how many of them failed.
-  template <int W, bool Tally, bool Cracks>
+  // Bonds k .. k + W - 1; returns how many of them failed. General = false is the common case: a step
+  // (dt != 0), particles apart (dist, lm > 0), a bond with a stored normal that turned by less than
+  // 120 degrees. There the rare alternatives are not computed; when a lane is not common, nothing
+  // has been stored yet and the general form (every alternative, selected lane by lane) redoes the
+  // group: the same bits either way.
+  template <int W, bool Tally, bool Cracks, bool General = false>
   static int lanes_2d(const Block2D& B, size_t k, double dt, double beta, double tan_phi) {
     using namespace simd;
     using D = Vd<W>;
@@ -450,9 +454,11 @@ class BondParallel : public BondStyle {
     // lm = dist, finds the very same normal.)
     const D inv = 1.0 / dist, invm = 1.0 / lm;
     const M pos = dist > 0.0, posm = lm > 0.0;
-    const D nx = sel<W>(pos, dx * inv, 1.0), ny = keep<W>(pos, dy * inv);
+    D nx = dx * inv, ny = dy * inv;
+    if constexpr (General) { nx = sel<W>(pos, nx, 1.0); ny = keep<W>(pos, ny); }
     const D la = 0.5 * (Ra - Rb + dist);
-    const D nmx = sel<W>(posm, mx * invm, nx), nmy = sel<W>(posm, my * invm, ny);
+    D nmx = mx * invm, nmy = my * invm;
+    if constexpr (General) { nmx = sel<W>(posm, nmx, nx); nmy = sel<W>(posm, nmy, ny); }
     const D lam = 0.5 * (Ra - Rb + lm);
     const D wa = gather<W>(B.wz, ia), wb = gather<W>(B.wz, ib);
     const D Wr = wb * (lam - lm) - wa * lam;
@@ -462,8 +468,7 @@ class BondParallel : public BondStyle {
     // (Without microcracks in the store, open is false in every lane and its terms fold away.)
     const D apert = Cracks ? field<W>(s, APERT) : broadcast<W>(0.0);
     const M open = Cracks ? apert > 0.0 : mask<W>(false);
-    M gone;
-    for (int l = 0; l < W; ++l) gone[l] = B.broken[k + l] != 0 ? -1 : 0;
+    const M gone = simd::none<W>(B.broken + k) ? mask<W>(false) : flags<W>(B.broken + k);
 
     // an open microcrack: compression only, once closed
     const D un = Cracks ? field<W>(s, UN) + keep<W>(open & ~gone & upd, dt * vrn) : broadcast<W>(0.0);
@@ -474,14 +479,22 @@ class BondParallel : public BondStyle {
     const D tx = -ny, ty = nx;
     D n0x = field<W>(s, NX), n0y = field<W>(s, NY);
     const M fresh = (n0x == 0.0) & (n0y == 0.0);
-    n0x = sel<W>(fresh, nx, n0x);
-    n0y = sel<W>(fresh, ny, n0y);
+    if constexpr (General) {
+      n0x = sel<W>(fresh, nx, n0x);
+      n0y = sel<W>(fresh, ny, n0y);
+    }
     const D Fsx0 = field<W>(s, FSX), Fsy0 = field<W>(s, FSY);
-    const D fs0 = sel<W>(n0x * nx + n0y * ny > -0.5, n0x * Fsy0 - n0y * Fsx0, Fsx0 * tx + Fsy0 * ty);
+    const M turn = n0x * nx + n0y * ny > -0.5;  // (a > 120 degree flip is no rotation)
+    D fs0 = n0x * Fsy0 - n0y * Fsx0;
+    if constexpr (General) fs0 = sel<W>(turn, fs0, Fsx0 * tx + Fsy0 * ty);
+    else if (dt == 0 || (bits<W>(pos) & bits<W>(posm) & bits<W>(turn) &
+                         (bits<W>(n0x != 0.0) | bits<W>(n0y != 0.0))) != kAll<W>) [[unlikely]]
+      return lanes_2d<W, Tally, Cracks, true>(B, k, dt, beta, tan_phi);
     const D dun = dt * vrn;
     const D inc_t = dt * (vrx * tx + vry * ty) - dun * (nmx * tx + nmy * ty);
     const D fs = fs0 - field<W>(s, KS) * A * inc_t;
-    const D Fsx = sel<W>(upd, fs * tx, Fsx0), Fsy = sel<W>(upd, fs * ty, Fsy0);
+    D Fsx = fs * tx, Fsy = fs * ty;
+    if constexpr (General) { Fsx = sel<W>(upd, Fsx, Fsx0); Fsy = sel<W>(upd, Fsy, Fsy0); }
     const D Fn = field<W>(s, FN) + ka * dun;
     const D I = field<W>(s, INER);
     const D Mz = field<W>(s, MBZ) - kn * I * dt * (wb - wa);
@@ -491,7 +504,8 @@ class BondParallel : public BondStyle {
     //   tau = |Fs|/A >= tau_c - (Fn/A) tan(phi)  <=>  |Fs| >= tau_c A - Fn tan(phi)
     // In a step the shear force is fs t with |t| = 1, so |Fs| = |fs| (the square root only at the
     // set-up evaluation, which keeps the stored force).
-    const D fs_abs = sel<W>(upd, simd::abs<W>(fs), simd::sqrt<W>(Fsx0 * Fsx0 + Fsy0 * Fsy0));
+    D fs_abs = simd::abs<W>(fs);
+    if constexpr (General) fs_abs = sel<W>(upd, fs_abs, simd::sqrt<W>(Fsx0 * Fsx0 + Fsy0 * Fsy0));
     const M ten = Fn * I + beta * simd::abs<W>(Mz) * field<W>(s, RAD) * A >= field<W>(s, SIGC) * A * I,
             shr = fs_abs >= field<W>(s, TAUC) * A - Fn * tan_phi;
     const M skip = open | gone;

@@ -52,6 +52,19 @@ struct LinearKernel {
     }
     return {k * delta, ks_of(k), cn, 0.5 * k * delta * delta};
   }
+  // The same law for W pairs (contact/pair_loop.hpp; without the dashpot).
+  template <int W>
+  inline contact::NormalLawLanes<W> lanes(simd::Vd<W> ri, simd::Vd<W> rj, simd::Vd<W> delta,
+                                          simd::Vd<W> inv_rsum) const {
+    using V = simd::Vd<W>;
+    V k = simd::broadcast<W>(kn);
+    if (emod_form) {
+      const V r = simd::sel<W>(rj < ri, rj, ri);  // std::min(ri, rj)
+      const V a = d2 ? 2.0 * r * thickness : std::numbers::pi * r * r;
+      k = a * emod * inv_rsum;
+    }
+    return {k * delta, emod_form ? k * inv_kratio : simd::broadcast<W>(ks), 0.5 * k * delta * delta};
+  }
 };
 
 class ContactLinear : public ContactStyle {

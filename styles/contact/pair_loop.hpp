@@ -33,9 +33,11 @@
 
 #include <array>
 #include <atomic>
+#include <concepts>
 #include <vector>
 
 #include "core/chunks.hpp"
+#include "core/simd.hpp"
 #include "core/simulation.hpp"
 
 namespace cleave::contact {
@@ -50,6 +52,84 @@ struct NormalLaw {
 
 // True during the force computation of Simulation::setup_run (no step has been taken yet).
 inline bool setup_call(const Simulation& sim) { return sim.step == sim.run_start; }
+
+// The normal law of W pairs at once (a kernel that has `lanes<W>(ri, rj, delta, inv_rsum)`: the same
+// operations as its operator(), lane by lane; for laws without a dashpot).
+template <int W>
+struct NormalLawLanes {
+  simd::Vd<W> fn, ks, strain;
+};
+template <class Kernel>
+concept LaneKernel = requires(const Kernel& k, simd::Vd<1> v) {
+  { k.template lanes<1>(v, v, v, v) } -> std::same_as<NormalLawLanes<1>>;
+};
+
+// Forces of W touching pairs in the plane (no dashpot, no rolling resistance, no periodic x or y):
+// pair c = c0 + l of the block's list, between row li[c] and nbr[lv[c]]. The shear spring is updated
+// in the history; the force on j and the two torques go to fo[4][W]; the slip energy of lane l to es[l]
+// (returned: the bits of the lanes that slipped) and, when tallying, its strain energy to et[l], for
+// the caller to add in pair order.
+template <int W, class Kernel>
+inline int plane_lanes(const Kernel& law, const double* X, const double* Y, const double* VX, const double* VY,
+                        const double* WZ, const double* R, const int* nbr, const int* lv, const int* li, int c0,
+                        double* hist, bool update, bool tally, double dt, double mu, double (*fo)[W], double* es,
+                        double* et, int* jo) {
+  using namespace simd;
+  using V = Vd<W>;
+  int ii[W], jj[W];
+  double* h[W];
+  for (int l = 0; l < W; ++l) {
+    const int q = lv[c0 + l];
+    ii[l] = li[c0 + l];
+    jj[l] = nbr[q];
+    jo[l] = jj[l];
+    h[l] = hist + static_cast<size_t>(q) * 3;
+  }
+  const V xi = gather<W>(X, ii), yi = gather<W>(Y, ii), ri = gather<W>(R, ii);
+  const V dx = gather<W>(X, jj) - xi, dy = gather<W>(Y, jj) - yi;
+  const V rj = gather<W>(R, jj), rsum = ri + rj;
+  const V d2 = dx * dx + dy * dy;
+  // One division for 1/d and 1/(ri + rj), as in the scalar loop.
+  const V d = simd::sqrt<W>(d2), rinv = 1.0 / (d * rsum);
+  const V inv = rsum * rinv, inv_rsum = d * rinv;
+  const V nx = dx * inv, ny = dy * inv;
+  const V delta = rsum - d;
+  const NormalLawLanes<W> L = law.template lanes<W>(ri, rj, delta, inv_rsum);
+  const V Wz = ri * gather<W>(WZ, ii) + rj * gather<W>(WZ, jj);
+  const V vrx = gather<W>(VX, jj) - gather<W>(VX, ii), vry = gather<W>(VY, jj) - gather<W>(VY, ii);
+  const V tx = -ny, ty = nx;
+  V fs = field<W>(h, 2);
+  const V ks = L.ks;
+  int slipped = 0;
+  if (update) {
+    const V f0 = fs;
+    const V ut = vrx * tx + vry * ty - Wz;  // u . t (W x n = Wz t)
+    fs -= ks * ut * dt;
+    const V fmax = mu * L.fn;
+    const Vm<W> slip = fs * fs > fmax * fmax;
+    slipped = bits<W>(slip);
+    if (slipped) {
+      fs = sel<W>(slip, simd::copysign<W>(fmax, fs), fs);
+      const V w = -0.5 * (f0 + fs) * ut * dt;
+      const V e = w - keep<W>(ks > 0.0, 0.5 * (fs * fs - f0 * f0) / ks);
+      for (int l = 0; l < W; ++l) es[l] = e[l];
+    }
+  }
+  const V sx = fs * tx, sy = fs * ty;
+  put<W>(h, 0, sx);
+  put<W>(h, 1, sy);
+  put<W>(h, 2, fs);
+  const V fnt = L.fn + 0.0;  // (+ the dashpot force, 0 here, as the scalar loop adds it)
+  const V f0v = fnt * nx + sx, f1v = fnt * ny + sy, f2v = -ri * fs, f3v = -rj * fs;
+  for (int l = 0; l < W; ++l) {
+    fo[0][l] = f0v[l]; fo[1][l] = f1v[l]; fo[2][l] = f2v[l]; fo[3][l] = f3v[l];
+  }
+  if (tally) {
+    const V e = L.strain + keep<W>(ks > 0.0, 0.5 * fs * fs / ks);
+    for (int l = 0; l < W; ++l) et[l] = e[l];
+  }
+  return slipped;
+}
 
 // Kernel requirements: `NormalLaw operator()(ri, rj, mi, mj, delta, inv_rsum) const` (inv_rsum =
 // 1 / (ri + rj), from the division the loop shares with 1 / d) and members `mu`, `mu_r`.
@@ -108,10 +188,12 @@ void pair_loop(Simulation& sim, const Kernel& law_in) {
   // branch (`live`, by row); only a pair that starts or stops touching takes one (rare), to start
   // or clear its history. Pass 2 computes the forces of the listed pairs in the very order and with
   // the very operations of a single loop: the same bits.
-  thread_local std::vector<int> live, lrow;
+  thread_local std::vector<int> live, lrow, lowner;
   live.resize(static_cast<size_t>(first[hi] - first[lo]));
+  lowner.resize(live.size());
   lrow.resize(hi - lo + 1);
   int* lv = live.data();
+  int* li = lowner.data();  // the row of each listed pair
   int nlive = 0;
   for (size_t i = lo; i < hi; ++i) {
     lrow[i - lo] = nlive;
@@ -141,12 +223,65 @@ void pair_loop(Simulation& sim, const Kernel& law_in) {
         touch[q] = on ? 1 : 0;
       }
       lv[nlive] = q;
+      li[nlive] = static_cast<int>(i);
       nlive += on ? 1 : 0;
     }
   }
   lrow[hi - lo] = nlive;
 
-  // Pass 2: the forces of the touching pairs.
+  // Pass 2: the forces of the touching pairs. In the plane without dashpot or rolling resistance (the
+  // PFC2D-style specimen), simd::kLanes pairs at a time (plane_lanes), their sums then added pair by
+  // pair and row by row in the order of the loop below: the same bits.
+  bool lanes_done = false;
+  if constexpr (D2 && !FD && !ROLL && LaneKernel<Kernel>) {
+    if (!dom.periodic[0] && !dom.periodic[1]) {
+      lanes_done = true;
+      constexpr int W = simd::kLanes;
+      size_t row = lo;
+      double o0 = 0, o1 = 0, o5 = 0;  // row `row`'s own sum, added at the row's end
+      auto apply = [&](int c, int l, int slipped, const auto& fo, const double* es, const double* et,
+                       const int* jo) {
+        for (; row < static_cast<size_t>(li[c]); ++row) {
+          FX[row] += o0; FY[row] += o1; TZ[row] += o5;
+          o0 = o1 = o5 = 0;
+        }
+        if ((slipped >> l) & 1) e_slip += es[l];
+        if (tally) e_strain += et[l];
+        o0 -= fo[0][l]; o1 -= fo[1][l]; o5 += fo[2][l];
+        const int j = jo[l], xs = xslot[lv[c]];
+        if (xs < 0) {
+          FX[j] += fo[0][l]; FY[j] += fo[1][l]; TZ[j] += fo[3][l];
+        } else {
+          double* t = xbuf + static_cast<size_t>(xs) * XS;
+          t[0] = fo[0][l]; t[1] = fo[1][l]; t[2] = fo[3][l];
+        }
+      };
+      int c = 0;
+      {
+        double fo[4][W], es[W], et[W];
+        int jo[W];
+        for (; c + W <= nlive; c += W) {
+          const int sl = plane_lanes<W>(law, X, Y, VX, VY, WZ, R, nbr, lv, li, c, hist, update, tally, dt, mu, fo,
+                                        es, et, jo);
+          for (int l = 0; l < W; ++l) apply(c + l, l, sl, fo, es, et, jo);
+        }
+      }
+      {
+        double fo[4][1], es[1], et[1];
+        int jo[1];
+        for (; c < nlive; ++c) {
+          const int sl = plane_lanes<1>(law, X, Y, VX, VY, WZ, R, nbr, lv, li, c, hist, update, tally, dt, mu, fo,
+                                        es, et, jo);
+          apply(c, 0, sl, fo, es, et, jo);
+        }
+      }
+      for (; row < hi; ++row) {
+        FX[row] += o0; FY[row] += o1; TZ[row] += o5;
+        o0 = o1 = o5 = 0;
+      }
+    }
+  }
+  if (!lanes_done)
   for (size_t i = lo; i < hi; ++i) {
     const double xi = X[i], yi = Y[i], zi = D2 ? 0.0 : Z[i], ri = R[i];
     double own[6] = {0, 0, 0, 0, 0, 0};  // row i's own sum (F; T), added at the row's end
