@@ -50,20 +50,7 @@ void BondStore::scatter_forces(Particles& p, int dim, size_t lo, size_t hi) {
   if (dim == 2) {
     for (size_t k = lo; k < hi; ++k) {
       const double* f = fb + k * 4;
-      const int a = A[k], b = Bv[k], xs = xslot[k];
-      if (xs < 0) {
-        FX[a] -= f[0]; FY[a] -= f[1]; TZ[a] += f[2];
-        FX[b] += f[0]; FY[b] += f[1]; TZ[b] += f[3];
-      } else {
-        double* t = xb + static_cast<size_t>(xs) * 3;
-        if (a > b) {
-          t[0] = -f[0]; t[1] = -f[1]; t[2] = f[2];
-          FX[b] += f[0]; FY[b] += f[1]; TZ[b] += f[3];
-        } else {
-          FX[a] -= f[0]; FY[a] -= f[1]; TZ[a] += f[2];
-          t[0] = f[0]; t[1] = f[1]; t[2] = f[3];
-        }
-      }
+      scatter_2d(FX, FY, TZ, xb, A[k], Bv[k], xslot[k], f[0], f[1], f[2], f[3]);
     }
   } else {
     for (size_t k = lo; k < hi; ++k) {

@@ -64,6 +64,27 @@ private:
   void prepare_buffers(int dim, const par::Chunks& ch);
   const size_t* chunk_bounds() const { return cbounds_.data(); }
   void scatter_forces(Particles& p, int dim, size_t lo, size_t hi);  // bonds [lo, hi) of one chunk
+  // What scatter_forces does for one 2D bond between a and b with cross slot xs (cross_slots()[k]),
+  // f = [Fx, Fy on b; Tz on a; Tz on b]: for a kernel that scatters as it goes, in bond order.
+  static void scatter_2d(double* FX, double* FY, double* TZ, double* xbuf, int a, int b, int xs, double f0,
+                         double f1, double f2, double f3) {
+    if (xs < 0) {
+      FX[a] -= f0; FY[a] -= f1; TZ[a] += f2;
+      FX[b] += f0; FY[b] += f1; TZ[b] += f3;
+    } else {
+      // The particle of the other chunk (the higher index) gets its terms in its cross slot.
+      double* t = xbuf + static_cast<size_t>(xs) * 3;
+      if (a > b) {
+        t[0] = -f0; t[1] = -f1; t[2] = f2;
+        FX[b] += f0; FY[b] += f1; TZ[b] += f3;
+      } else {
+        FX[a] -= f0; FY[a] -= f1; TZ[a] += f2;
+        t[0] = f0; t[1] = f1; t[2] = f3;
+      }
+    }
+  }
+  const int* cross_slots() const { return cross_.slot.data(); }
+  double* cross_buf() { return cross_.buf.data(); }
   void add_cross(Particles& p, int dim, int chunk) const;
   uint64_t version = 0;                // changes whenever bonds or their indices change
 

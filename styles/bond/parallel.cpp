@@ -420,9 +420,14 @@ class BondParallel : public BondStyle {
     const int* __restrict ib;
     const char* __restrict broken;
     double* __restrict state;
-    double* __restrict f;
     char* __restrict fail;
     double* __restrict e;  // per-bond stored energy (Tally)
+    // The forces go straight to the particles (BondStore::scatter_2d, in bond order), not to fbuf.
+    double* fx;
+    double* fy;
+    double* tz;
+    const int* xslot;
+    double* xbuf;
   };
   // Bonds k .. k + W - 1; returns how many of them failed. General = false is the common case: a step
   // (dt != 0), particles apart (dist, lm > 0), a bond with a stored normal that turned by less than
@@ -435,11 +440,7 @@ class BondParallel : public BondStyle {
     using D = Vd<W>;
     using M = Vm<W>;
     double* s[W];
-    double* f[W];
-    for (int l = 0; l < W; ++l) {
-      s[l] = B.state + (k + l) * NSLOT2;
-      f[l] = B.f + (k + l) * 4;
-    }
+    for (int l = 0; l < W; ++l) s[l] = B.state + (k + l) * NSLOT2;
     const int* ia = B.ia + k;
     const int* ib = B.ib + k;
     const double hd = 0.5 * dt;
@@ -522,10 +523,10 @@ class BondParallel : public BondStyle {
     const M zero = gone | brk;
     const D fs_t = Fsx * tx + Fsy * ty;
     const D Fx = sel<W>(open, -Fc * nx, -Fn * nx + Fsx), Fy = sel<W>(open, -Fc * ny, -Fn * ny + Fsy);
-    simd::put<W>(f, 0, drop<W>(zero, Fx));
-    simd::put<W>(f, 1, drop<W>(zero, Fy));
-    simd::put<W>(f, 2, drop<W>(zero | open, -la * fs_t - Mz));
-    simd::put<W>(f, 3, drop<W>(zero | open, (la - dist) * fs_t + Mz));
+    const D f0 = drop<W>(zero, Fx), f1 = drop<W>(zero, Fy);
+    const D f2 = drop<W>(zero | open, -la * fs_t - Mz), f3 = drop<W>(zero | open, (la - dist) * fs_t + Mz);
+    for (int l = 0; l < W; ++l)
+      BondStore::scatter_2d(B.fx, B.fy, B.tz, B.xbuf, ia[l], ib[l], B.xslot[k + l], f0[l], f1[l], f2[l], f3[l]);
     // Failures are rare: the mode (tension first, then shear; CrackMode 1 tensile, 2 shear) only
     // when a lane fails.
     int nf = 0;
@@ -586,9 +587,10 @@ class BondParallel : public BondStyle {
     Particles& parts = sim.particles;
     auto cross = [&](int c) { B.add_cross(parts, D, c); };
     if (simd2d) {
-      const auto& p = sim.particles;
+      auto& p = sim.particles;
       const Block2D blk{p.x.data(), p.y.data(), p.vx.data(), p.vy.data(), p.wz.data(), p.radius.data(),
-                        B.ia.data(), B.ib.data(), broken, B.state.data(), fb, fail, eb};
+                        B.ia.data(), B.ib.data(), broken, B.state.data(), fail, eb,
+                        p.fx.data(), p.fy.data(), p.tz.data(), B.cross_slots(), B.cross_buf()};
       const double beta = beta_;
       // Whether any bond is an open microcrack, found again at each run's set-up (bonds may have been
       // created or read since) and whenever the number of bonds changed.
@@ -604,8 +606,7 @@ class BondParallel : public BondStyle {
                                  : block_2d<true, false>(blk, lo, hi, dt, beta, tan_phi_, nf))
                        : (cracks ? block_2d<false, true>(blk, lo, hi, dt, beta, tan_phi_, nf)
                                  : block_2d<false, false>(blk, lo, hi, dt, beta, tan_phi_, nf));
-        sm[1] += nf;
-        B.scatter_forces(parts, D, lo, hi);
+        sm[1] += nf;  // (block_2d scattered the forces itself)
       }, cross, sums);
       if (sums[1] > 0)  // the failed bonds' released energy, then their loads are cleared
         for (size_t k = 0; k < nb; ++k)

@@ -195,36 +195,66 @@ void pair_loop(Simulation& sim, const Kernel& law_in) {
   int* lv = live.data();
   int* li = lowner.data();  // the row of each listed pair
   int nlive = 0;
+  // Pair q of row i: whether it touches, the start or end of a contact (rare), and its place in the list.
+  auto test_pair = [&](size_t i, int q, int j, double dx, double dy, double dz, double d2, bool on) {
+    if (d2 == 0.0) [[unlikely]] {  // reported after the loop (no exception may leave a thread)
+      coincident = true;
+      on = false;
+    }
+    if (on != (touch[q] != 0)) [[unlikely]] {
+      double* h = hist + static_cast<size_t>(q) * hs;
+      // The dashpot of a pair that just separated acted over the first half of this step (its
+      // force was in the last kick). (A coincident pair is an error, reported after the loop.)
+      if (has_fd && !on && update && h[3] != 0.0 && d2 > 0.0) {
+        const double inv = 1.0 / std::sqrt(d2);
+        const double vn = ((VX[j] - VX[i]) * dx + (VY[j] - VY[i]) * dy + (D2 ? 0.0 : (VZ[j] - VZ[i]) * dz)) * inv;
+        e_damp_off += -0.5 * h[3] * vn * dt;
+      }
+      // A new contact starts with an unloaded shear spring; a separated one forgets its spring.
+      for (int k = 0; k < hs; ++k) h[k] = 0.0;
+      touch[q] = on ? 1 : 0;
+    }
+    lv[nlive] = q;
+    li[nlive] = static_cast<int>(i);
+    nlive += on ? 1 : 0;
+  };
+  // In the plane without periodic x or y, simd::kLanes pairs of a row at a time; a group where a lane
+  // starts or stops touching (or is coincident) takes test_pair lane by lane, in order.
+  const bool plane_lanes1 = D2 && !dom.periodic[0] && !dom.periodic[1];
   for (size_t i = lo; i < hi; ++i) {
     lrow[i - lo] = nlive;
     const double xi = X[i], yi = Y[i], zi = D2 ? 0.0 : Z[i], ri = R[i];
-    for (int q = first[i]; q < first[i + 1]; ++q) {
+    int q = first[i];
+    if constexpr (D2) {
+      constexpr int W = simd::kLanes;
+      if (plane_lanes1)
+        for (; q + W <= first[i + 1]; q += W) {
+          using V = simd::Vd<W>;
+          const int* jj = nbr + q;
+          const V dx = simd::gather<W>(X, jj) - xi, dy = simd::gather<W>(Y, jj) - yi;
+          const V rsum = ri + simd::gather<W>(R, jj);
+          const V d2 = dx * dx + dy * dy;
+          const int on = simd::bits<W>(d2 < rsum * rsum);
+          int was = 0;
+          for (int l = 0; l < W; ++l) was |= (touch[q + l] != 0) << l;
+          if (on != was || simd::any<W>(d2 == 0.0)) [[unlikely]] {
+            for (int l = 0; l < W; ++l) test_pair(i, q + l, jj[l], dx[l], dy[l], 0.0, d2[l], (on >> l) & 1);
+            continue;
+          }
+          for (int l = 0; l < W; ++l) {
+            lv[nlive] = q + l;
+            li[nlive] = static_cast<int>(i);
+            nlive += (on >> l) & 1;
+          }
+        }
+    }
+    for (; q < first[i + 1]; ++q) {
       const int j = nbr[q];
       const double dx = dom.min_image(0, X[j] - xi), dy = dom.min_image(1, Y[j] - yi),
                    dz = D2 ? 0.0 : dom.min_image(2, Z[j] - zi);
       const double rsum = ri + R[j];
       const double d2 = dx * dx + dy * dy + dz * dz;
-      bool on = d2 < rsum * rsum;
-      if (d2 == 0.0) [[unlikely]] {  // reported after the loop (no exception may leave a thread)
-        coincident = true;
-        on = false;
-      }
-      if (on != (touch[q] != 0)) [[unlikely]] {
-        double* h = hist + static_cast<size_t>(q) * hs;
-        // The dashpot of a pair that just separated acted over the first half of this step (its
-        // force was in the last kick). (A coincident pair is an error, reported after the loop.)
-        if (has_fd && !on && update && h[3] != 0.0 && d2 > 0.0) {
-          const double inv = 1.0 / std::sqrt(d2);
-          const double vn = ((VX[j] - VX[i]) * dx + (VY[j] - VY[i]) * dy + (D2 ? 0.0 : (VZ[j] - VZ[i]) * dz)) * inv;
-          e_damp_off += -0.5 * h[3] * vn * dt;
-        }
-        // A new contact starts with an unloaded shear spring; a separated one forgets its spring.
-        for (int k = 0; k < hs; ++k) h[k] = 0.0;
-        touch[q] = on ? 1 : 0;
-      }
-      lv[nlive] = q;
-      li[nlive] = static_cast<int>(i);
-      nlive += on ? 1 : 0;
+      test_pair(i, q, j, dx, dy, dz, d2, d2 < rsum * rsum);
     }
   }
   lrow[hi - lo] = nlive;
