@@ -85,11 +85,23 @@ bool NeighborList::needs_build(const Simulation& sim) const {
   const double *X = p.x.data(), *Y = p.y.data(), *Z = p.z.data(), *XH = xh_.data(), *YH = yh_.data(), *ZH = zh_.data();
   const double *VX = p.vx.data(), *VY = p.vy.data(), *VZ = p.vz.data();
   // max and or are exact, so these reductions give the same answer for any thread count
+  const long n = static_cast<long>(p.size());
+  if (sim.domain.dimension == 2) {  // (z and vz stay 0 in the plane: a third less to read)
 #pragma omp parallel for schedule(static) reduction(max : vmax2) reduction(| : build)
-  for (long i = 0; i < static_cast<long>(p.size()); ++i) {
-    const double dx = X[i] - XH[i], dy = Y[i] - YH[i], dz = Z[i] - ZH[i];
-    build |= dx * dx + dy * dy + dz * dz > lim;
-    vmax2 = std::max(vmax2, VX[i] * VX[i] + VY[i] * VY[i] + VZ[i] * VZ[i]);
+    for (long i = 0; i < n; ++i) {
+      const double dx = X[i] - XH[i], dy = Y[i] - YH[i];
+      build |= dx * dx + dy * dy > lim;
+      const double v2 = VX[i] * VX[i] + VY[i] * VY[i];
+      vmax2 = vmax2 < v2 ? v2 : vmax2;
+    }
+  } else {
+#pragma omp parallel for schedule(static) reduction(max : vmax2) reduction(| : build)
+    for (long i = 0; i < n; ++i) {
+      const double dx = X[i] - XH[i], dy = Y[i] - YH[i], dz = Z[i] - ZH[i];
+      build |= dx * dx + dy * dy + dz * dz > lim;
+      const double v2 = VX[i] * VX[i] + VY[i] * VY[i] + VZ[i] * VZ[i];
+      vmax2 = vmax2 < v2 ? v2 : vmax2;
+    }
   }
   double step_move = std::sqrt(vmax2) * sim.dt;
   if (step_move > skin) {

@@ -31,6 +31,12 @@ inline double sgn(double v) { return static_cast<double>((v > 0) - (v < 0)); }
 // or gamma I), from the force component F and the velocity component v.
 inline double damp(double alpha, double c, double F, double v) { return -alpha * std::abs(F) * sgn(v) - c * v; }
 
+// The damping forces of the last evaluation, per particle: [Fx Fy Fz Tx Ty Tz] in 3D, [Fx Fy Tz] in 2D.
+template <bool D2>
+inline constexpr int kDampStride = D2 ? 3 : 6;
+template <bool D2>
+inline constexpr int kTz = D2 ? 2 : 5;
+
 class FixNVESphere : public Fix {
  public:
   static constexpr const char* doc =
@@ -53,7 +59,14 @@ class FixNVESphere : public Fix {
     skip_ = 0;
     for (auto& f : sim.fixes)
       if (f.get() != this && f->integrates()) skip_ |= f->groupbit;
-    if (damped_) sim.particles.add_peratom(name_, 6);
+    if (damped_) {
+      // (A restart file of an older version may hold the 2D array with six components; its values
+      // are recomputed at set-up anyway.)
+      const int ncomp = sim.domain.dimension == 2 ? kDampStride<true> : kDampStride<false>;
+      auto& ex = sim.particles.extras();
+      if (auto it = ex.find(name_); it != ex.end() && it->second.first != ncomp) ex.erase(it);
+      sim.particles.add_peratom(name_, ncomp);
+    }
   }
 
   // The damping forces for the first half kick of the run, from the set-up forces.
@@ -119,11 +132,12 @@ class FixNVESphere : public Fix {
     if constexpr (!D2) { fz = load<W>(A.fz + i); tx = load<W>(A.tx + i); ty = load<W>(A.ty + i); }
     V g0, g1, g2, g3, g4, g5;
     if (fd) {
-      const double* g = fd + 6 * i;
-      g0 = strided<W>(g, 6); g1 = strided<W>(g + 1, 6); g5 = strided<W>(g + 5, 6);
+      constexpr int S = kDampStride<D2>;
+      const double* g = fd + S * i;
+      g0 = strided<W>(g, S); g1 = strided<W>(g + 1, S); g5 = strided<W>(g + kTz<D2>, S);
       fx += g0; fy += g1; tz += g5;
       if constexpr (!D2) {
-        g2 = strided<W>(g + 2, 6); g3 = strided<W>(g + 3, 6); g4 = strided<W>(g + 4, 6);
+        g2 = strided<W>(g + 2, S); g3 = strided<W>(g + 3, S); g4 = strided<W>(g + 4, S);
         fz += g2; tx += g3; ty += g4;
       }
     }
@@ -177,23 +191,24 @@ class FixNVESphere : public Fix {
     V vz = broadcast<W>(0.0), wx = vz, wy = vz;
     if constexpr (!D2) { vz = load<W>(A.vz + i); wx = load<W>(A.wx + i); wy = load<W>(A.wy + i); }
     if (fd) {  // new damping forces from these forces and the half-step velocities, then their work
-      double* g = fd + 6 * i;
+      constexpr int S = kDampStride<D2>;
+      double* g = fd + S * i;
       const V gm = viscous ? gamma * load<W>(A.mass + i) : broadcast<W>(0.0),
               gi = viscous ? gamma * load<W>(A.inertia + i) : broadcast<W>(0.0);
       const V g0 = damp_lanes<W>(alpha, gm, fx, vx), g1 = damp_lanes<W>(alpha, gm, fy, vy),
               g5 = damp_lanes<W>(alpha, gi, tz, wz);
       // (a particle this fix does not move gets no damping force)
-      put_strided<W>(g, 6, keep<W>(on, g0));
-      put_strided<W>(g + 1, 6, keep<W>(on, g1));
-      put_strided<W>(g + 5, 6, keep<W>(on, g5));
+      put_strided<W>(g, S, keep<W>(on, g0));
+      put_strided<W>(g + 1, S, keep<W>(on, g1));
+      put_strided<W>(g + kTz<D2>, S, keep<W>(on, g5));
       V w = g0 * vx + g1 * vy + g5 * wz;
       fx += g0; fy += g1; tz += g5;
-      if constexpr (!D2) {  // (in 2D slots 2-4 are 0 since set-up)
+      if constexpr (!D2) {
         const V g2 = damp_lanes<W>(alpha, gm, fz, vz), g3 = damp_lanes<W>(alpha, gi, tx, wx),
                 g4 = damp_lanes<W>(alpha, gi, ty, wy);
-        put_strided<W>(g + 2, 6, keep<W>(on, g2));
-        put_strided<W>(g + 3, 6, keep<W>(on, g3));
-        put_strided<W>(g + 4, 6, keep<W>(on, g4));
+        put_strided<W>(g + 2, S, keep<W>(on, g2));
+        put_strided<W>(g + 3, S, keep<W>(on, g3));
+        put_strided<W>(g + 4, S, keep<W>(on, g4));
         w += g2 * vz + g3 * wx + g4 * wy;
         fz += g2; tx += g3; ty += g4;
       }
@@ -217,7 +232,7 @@ class FixNVESphere : public Fix {
     auto& p = sim.particles;
     const double dt = sim.dt;
     const double* __restrict inv = inverse(sim);
-    const double* __restrict fd = damped_ ? p.add_peratom(name_, 6).data() : nullptr;
+    const double* __restrict fd = damped_ ? p.add_peratom(name_, kDampStride<D2>).data() : nullptr;
     const Arrays A(p);
     double edamp = 0;
     par::block_reduce<1>(p.size(), scratch_, [&](size_t lo, size_t hi, double* e) {
@@ -236,7 +251,7 @@ class FixNVESphere : public Fix {
     auto& p = sim.particles;
     const double dth = 0.5 * sim.dt;
     const double* __restrict inv = inverse(sim);
-    double* __restrict fd = damped_ ? p.add_peratom(name_, 6).data() : nullptr;
+    double* __restrict fd = damped_ ? p.add_peratom(name_, kDampStride<D2>).data() : nullptr;
     const Arrays A(p);
     const double alpha = alpha_, gamma = gamma_;
     const bool viscous = gamma != 0.0;  // (else mass and inertia are not read: less memory traffic)
@@ -261,10 +276,8 @@ class FixNVESphere : public Fix {
     const double gm = gamma_ * p.mass[i], gi = gamma_ * p.inertia[i];
     g[0] = damp(alpha_, gm, p.fx[i], p.vx[i]);
     g[1] = damp(alpha_, gm, p.fy[i], p.vy[i]);
-    g[5] = damp(alpha_, gi, p.tz[i], p.wz[i]);
-    if (d2) {
-      g[2] = g[3] = g[4] = 0;
-    } else {
+    g[d2 ? kTz<true> : kTz<false>] = damp(alpha_, gi, p.tz[i], p.wz[i]);
+    if (!d2) {
       g[2] = damp(alpha_, gm, p.fz[i], p.vz[i]);
       g[3] = damp(alpha_, gi, p.tx[i], p.wx[i]);
       g[4] = damp(alpha_, gi, p.ty[i], p.wy[i]);
@@ -273,11 +286,12 @@ class FixNVESphere : public Fix {
 
   void damping_forces(Simulation& sim) {
     auto& p = sim.particles;
-    double* fd = p.add_peratom(name_, 6).data();
     const bool d2 = sim.domain.dimension == 2;
+    const int S = d2 ? kDampStride<true> : kDampStride<false>;
+    double* fd = p.add_peratom(name_, S).data();
     for (size_t i = 0; i < p.size(); ++i) {
-      if (selected(p, i)) damping_force(p, i, d2, fd + 6 * i);
-      else for (int k = 0; k < 6; ++k) fd[6 * i + k] = 0;
+      if (selected(p, i)) damping_force(p, i, d2, fd + S * i);
+      else for (int k = 0; k < S; ++k) fd[S * i + k] = 0;
     }
   }
 
