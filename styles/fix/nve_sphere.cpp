@@ -120,6 +120,13 @@ class FixNVESphere : public Fix {
   // scalar arithmetic, so W = 1 and W = simd::kLanes give the same bits). Particles this fix does
   // not move (inverse 0) keep their state: every store is a select of the old value. The damping
   // work is subtracted lane by lane in particle order, as a loop over single particles would.
+  // A component that exists only in 3D (z, and rotation about x and y): 0 in the plane, not read.
+  template <bool D2, int W>
+  static simd::Vd<W> out_of_plane(const double* p) {
+    if constexpr (D2) return simd::broadcast<W>(0.0);
+    else return simd::load<W>(p);
+  }
+
   template <bool D2, int W>
   static void first_lanes(const Arrays& A, const double* inv, const double* fd, size_t i, double dt,
                           double& ed) {
@@ -128,8 +135,7 @@ class FixNVESphere : public Fix {
     const V im = strided<W>(inv + 2 * i, 2), ii = strided<W>(inv + 2 * i + 1, 2);
     const Vm<W> on = im != 0.0;
     V fx = load<W>(A.fx + i), fy = load<W>(A.fy + i), tz = load<W>(A.tz + i);
-    V fz = broadcast<W>(0.0), tx = fz, ty = fz;
-    if constexpr (!D2) { fz = load<W>(A.fz + i); tx = load<W>(A.tx + i); ty = load<W>(A.ty + i); }
+    V fz = out_of_plane<D2, W>(A.fz + i), tx = out_of_plane<D2, W>(A.tx + i), ty = out_of_plane<D2, W>(A.ty + i);
     V g0, g1, g2, g3, g4, g5;
     if (fd) {
       constexpr int S = kDampStride<D2>;
@@ -185,11 +191,9 @@ class FixNVESphere : public Fix {
     const V im = strided<W>(inv + 2 * i, 2), ii = strided<W>(inv + 2 * i + 1, 2);
     const Vm<W> on = im != 0.0;
     V fx = load<W>(A.fx + i), fy = load<W>(A.fy + i), tz = load<W>(A.tz + i);
-    V fz = broadcast<W>(0.0), tx = fz, ty = fz;
-    if constexpr (!D2) { fz = load<W>(A.fz + i); tx = load<W>(A.tx + i); ty = load<W>(A.ty + i); }
+    V fz = out_of_plane<D2, W>(A.fz + i), tx = out_of_plane<D2, W>(A.tx + i), ty = out_of_plane<D2, W>(A.ty + i);
     const V vx = load<W>(A.vx + i), vy = load<W>(A.vy + i), wz = load<W>(A.wz + i);
-    V vz = broadcast<W>(0.0), wx = vz, wy = vz;
-    if constexpr (!D2) { vz = load<W>(A.vz + i); wx = load<W>(A.wx + i); wy = load<W>(A.wy + i); }
+    const V vz = out_of_plane<D2, W>(A.vz + i), wx = out_of_plane<D2, W>(A.wx + i), wy = out_of_plane<D2, W>(A.wy + i);
     if (fd) {  // new damping forces from these forces and the half-step velocities, then their work
       constexpr int S = kDampStride<D2>;
       double* g = fd + S * i;
