@@ -1,5 +1,7 @@
 #include "core/chunks.hpp"
 
+#include <algorithm>
+
 #include "particles/particles.hpp"
 
 namespace cleave::par {
@@ -10,10 +12,14 @@ void CrossTerms::add(Particles& p, int dim, size_t lo, size_t hi, const char* ac
   const double* b = buf.data();
   double *FX = p.fx.data(), *FY = p.fy.data(), *FZ = p.fz.data();
   double *TX = p.tx.data(), *TY = p.ty.data(), *TZ = p.tz.data();
+  // Only the particles with slots, in index order: the same additions in the same order as a walk
+  // over [lo, hi), without reading the slot ranges of the (many) particles that have none.
+  const int* t0 = std::lower_bound(targets.data(), targets.data() + targets.size(), static_cast<int>(lo));
+  const int* t1 = std::lower_bound(t0, targets.data() + targets.size(), static_cast<int>(hi));
   if (dim == 2) {
-    for (size_t j = lo; j < hi; ++j) {
+    for (const int* pj = t0; pj < t1; ++pj) {
+      const size_t j = static_cast<size_t>(*pj);
       const int s0 = fs[j], s1 = fs[j + 1];
-      if (s0 == s1) continue;
       double fx = FX[j], fy = FY[j], tz = TZ[j];
       for (int s = s0; s < s1; ++s) {
         if (active && !active[it[s]]) continue;
@@ -23,9 +29,9 @@ void CrossTerms::add(Particles& p, int dim, size_t lo, size_t hi, const char* ac
       FX[j] = fx; FY[j] = fy; TZ[j] = tz;
     }
   } else {
-    for (size_t j = lo; j < hi; ++j) {
+    for (const int* pj = t0; pj < t1; ++pj) {
+      const size_t j = static_cast<size_t>(*pj);
       const int s0 = fs[j], s1 = fs[j + 1];
-      if (s0 == s1) continue;
       double a[6] = {FX[j], FY[j], FZ[j], TX[j], TY[j], TZ[j]};
       for (int s = s0; s < s1; ++s) {
         if (active && !active[it[s]]) continue;

@@ -60,6 +60,7 @@ struct CrossTerms {
   std::vector<int> first;   // per particle (n + 1): its slots are [first[j], first[j + 1])
   std::vector<int> item;    // per slot: the item
   std::vector<double> buf;  // stride(dim) doubles per slot
+  std::vector<int> targets; // the particles that have slots, in index order (add() visits only them)
 
   static constexpr int stride(int dim) { return dim == 2 ? 3 : 6; }
   size_t size() const { return item.size(); }
@@ -85,6 +86,9 @@ struct CrossTerms {
       slot[k] = s;
     }
     buf.assign(item.size() * static_cast<size_t>(stride(dim)), 0.0);
+    targets.clear();
+    for (size_t j = 0; j < n; ++j)
+      if (first[j + 1] > first[j]) targets.push_back(static_cast<int>(j));
   }
 
   // Adds the cross terms of particles [lo, hi) to their forces, in item order; an item k with
