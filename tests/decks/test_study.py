@@ -12,13 +12,14 @@ Fast checks first (catalogue, hooks, manifest, error definition, extraction, tem
 declared in YAML only, `cleave compare` end to end). Then, for every effect of the catalogue, a test makes
 synthetic measurements with cleave (the effect on at a value the test chooses, the base parameters moved:
 pb_emod x 1.25, bond strengths x 0.85, 2 % noise on the stresses; a 5-test campaign of tiny 2D specimens,
-tools/cleave_study/hidden.py), runs `diagnose` from the base model and asserts that the hidden effect is
-ranked first, then `calibrate --with` it and asserts that the error falls by at least 70 % and that its
-parameter is recovered within 20 % when the report calls it identifiable. A test without hidden effect
-asserts that nothing is blamed; a test whose hidden change is not in the catalogue (a Coulomb friction angle
-of the bond cement) asserts that no catalogued effect is credited with most of the error and that the
-report says where the residual lies. Runs are cached (by a hash of deck + variables) for the whole test run.
-Set CLEAVE_KEEP_TEST_OUTPUT=DIR to keep the reports. Prints 'N passed, M failed'; exits 1 on failure.
+and a 60-degree flaw when rolling resistance is hidden, tools/cleave_study/hidden.py), runs `diagnose`
+from the base model and asserts that the hidden effect is ranked first, then `calibrate --with` it and
+asserts that the error falls by at least 70 % and that its parameter is recovered within 20 % when the
+report calls it identifiable. A test without hidden effect asserts that nothing is blamed; a test whose
+hidden change is not in the catalogue (a Coulomb friction angle of the bond cement) asserts that no
+catalogued effect is credited with most of the error and that the report says where the residual lies.
+Runs are cached (by a hash of deck + variables) for the whole test run. Set CLEAVE_KEEP_TEST_OUTPUT=DIR to
+keep the reports. Prints 'N passed, M failed'; exits 1 on failure.
 """
 import math
 import os
@@ -255,6 +256,37 @@ def compare_end_to_end():
 
 
 @test
+def synthetic_lab_reproduced_by_its_truth():
+    """Noise-free synthetic measurements are reproduced exactly by their truth model (every residual 0): the
+    synthetic lab reports what the study extracts from the truth's runs, its scalar results included (the
+    peak of the smoothed record, not the raw maximum, which the row-to-row fluctuation of a tiny DEM
+    specimen lifts by 2-4 %: a bias that no model state removes, and that hid rolling resistance's signature,
+    compressive strengths up against the tensile one, from the hidden-effect test; docs/study.md)."""
+    need_cleave()
+    from cleave_study import synth
+    from cleave_study.objective import Evaluator
+    from cleave_study.runner import Runner
+    d = os.path.join(TMP, "synth_truth")
+    tests = [{"id": "u_peak", "kind": "ucs", "specimen": {"width_mm": 16, "height_mm": 16}, "curve": False,
+              "results": ["peak_strength_MPa"]},
+             {"id": "bz", "kind": "brazilian", "specimen": {"diameter_mm": 20}, "curve": False,
+              "results": ["tensile_strength_MPa"]}]
+    sd = hidden.study_doc()
+    truth = {"base": dict(hidden.TRUE_BASE), "effects": {"rolling_resistance": {"mu_r": 0.5}}, "vars": {}}
+    synth.make_synthetic(d, tests, sd, truth, noise=0.0, seed=1, binary=CLEAVE, jobs=JOBS, cache_dir=CACHE)
+    with open(os.path.join(d, "study.yaml"), "w") as fh:
+        yaml.safe_dump(sd, fh)
+    st = study.Study(os.path.join(d, "study.yaml"))
+    obj = objective.Objective(st)
+    ev = Evaluator(st, Runner(st, CLEAVE, JOBS, CACHE, progress=False), obj)
+    tb = {k: hidden.TRUE_BASE[k] for k in ("pb_emod", "pb_tensile")}   # the ties give the other three
+    r, sim, _ = ev.evaluate([{"base": tb, "effects": truth["effects"]}])[0]
+    bad = [(e[0], e[1], e[2], sim[e[0]].get(e[1])) for e, x in zip(obj.entries, r) if abs(x) > 1e-3]
+    assert not bad, f"the truth does not reproduce its noise-free synthetic measurements: {bad}"
+    assert {("u_peak", "peak_strength"), ("bz", "tensile_strength")} <= {(e[0], e[1]) for e in obj.entries}
+
+
+@test
 def separating_test_specs():
     """The extra tests an effect file proposes are built from the study's tests (no runs)."""
     d = os.path.join(TMP, "sep")
@@ -361,7 +393,7 @@ def hidden_not_in_catalogue_is_not_credited():
 # hidden effect that diagnose must find and calibrate must recover, and none, where nothing may be blamed)
 FAST = {"catalogue_has_every_effect_with_docs", "hooks_join_and_conflict", "units_and_normalised_coordinates",
         "manifest_and_error_definition", "significance_test_known_values",
-        "extraction_is_the_same_for_measured_and_simulated",
+        "extraction_is_the_same_for_measured_and_simulated", "synthetic_lab_reproduced_by_its_truth",
         "templates_run_with_and_without_hooks", "user_effect_from_yaml_only", "compare_end_to_end",
         "separating_test_specs", "hidden_strength_heterogeneity", "hidden_none_blames_nothing"}
 

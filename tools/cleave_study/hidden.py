@@ -45,19 +45,35 @@ SCENARIOS = {
 }
 
 
-def campaign(size="small"):
+# Extra tests of a scenario's campaign, for an effect whose signature the five common tests barely carry:
+# test id -> changes to the intact test (a flaw at `flaw_angle_deg`, the common flaw's size).
+#   rolling_resistance: a flaw inclined at 60 degrees. Rolling resistance acts once bonds have broken, on
+#   the fragments that slide and roll past each other, and that is how an inclined flaw fails (shear along
+#   the flaw and the wing cracks at its tips); the 0-degree flaw (tensile wing cracks from its tips) and the
+#   Brazilian disc (bonds broken in tension) hardly feel it. Measured at the true base, mu_r 0 -> 0.5 raises
+#   the 60-degree specimen's peak by 2.6 uncertainties and its strain at the peak by 2.2 (packing 7; 2.6
+#   and 1.5 averaged over packings 7, 8, 9), where a 5 % stronger cement gives 1.5 and 0.7; the 0-degree
+#   specimen's peak moves by 0.3. So the base calibration cannot absorb it: the signature of mu_r left after
+#   the base calibration (the chi^2 drop of the true mu_r, linearised) grows from 3.6 to 10 (docs/study.md).
+EXTRA_TESTS = {
+    "rolling_resistance": {"ucs_flaw60": {"flaw_angle_deg": 60}},
+}
+
+
+def campaign(size="small", scenario=None):
     """The synthetic lab campaign: intact (with lateral gauges and a crack count), short (h = w), flawed at 0
-    degrees, intact at a 4x faster loading rate, and a Brazilian disc. The flaw is 2.4 mm wide, more than a
-    particle diameter (1.2-1.8 mm for rmin 0.6 mm): a 1.2 mm slot deletes a broken row of particles that the
-    packing bridges, and the 'open flaw' then weakens the specimen by only ~8 % (against about 55 % for the
-    2.4 mm slot, as the reference study's 0-degree flaw), which leaves a flaw filling nothing to change."""
+    degrees, intact at a 4x faster loading rate, and a Brazilian disc; then the extra tests of `scenario`
+    (EXTRA_TESTS). The flaw is 2.4 mm wide, more than a particle diameter (1.2-1.8 mm for rmin 0.6 mm): a
+    1.2 mm slot deletes a broken row of particles that the packing bridges, and the 'open flaw' then weakens
+    the specimen by only ~8 % (against about 55 % for the 2.4 mm slot, as the reference study's 0-degree
+    flaw), which leaves a flaw filling nothing to change."""
     if size == "small":
         w, h, fl, fw, d = 16, 32, 8, 2.4, 20
     else:
         w, h, fl, fw, d = 25, 50, 12.5, 2.4, 30
     sp = {"width_mm": w, "height_mm": h}
     rate = 0.2 / (h * 1e-3)       # 0.1 m/s per platen
-    return [
+    tests = [
         {"id": "ucs_intact", "kind": "ucs", "specimen": sp, "loading": {"strain_rate_per_s": rate}},
         {"id": "ucs_short", "kind": "ucs", "specimen": {"width_mm": w, "height_mm": w},
          "loading": {"strain_rate_per_s": rate}},
@@ -66,7 +82,13 @@ def campaign(size="small"):
         {"id": "ucs_fast", "kind": "ucs", "specimen": sp, "loading": {"strain_rate_per_s": 4 * rate}},
         {"id": "bz", "kind": "brazilian", "specimen": {"diameter_mm": d}, "loading": {"strain_rate_per_s": rate},
          "curve": False, "results": ["tensile_strength_MPa"]},
-    ], rate
+    ]
+    for tid, ch in (EXTRA_TESTS.get(scenario) or {}).items():
+        t = {"id": tid, "kind": "ucs", "specimen": sp, "loading": {"strain_rate_per_s": rate}}
+        if "flaw_angle_deg" in ch:
+            t["flaw"] = {"angle_deg": ch["flaw_angle_deg"], "length_mm": fl, "width_mm": fw}
+        tests.append(t)
+    return tests, rate
 
 
 def study_doc(size="small"):
@@ -87,7 +109,7 @@ def study_doc(size="small"):
 def make(name, outdir, binary, jobs=2, cache=None, size="small", noise=0.02, seed=1):
     eff, extra_vars, _ = SCENARIOS[name]
     truth = {"base": dict(TRUE_BASE), "effects": copy.deepcopy(eff), "vars": dict(extra_vars)}
-    tests, _ = campaign(size)
+    tests, _ = campaign(size, name)
     sd = study_doc(size)
     os.makedirs(outdir, exist_ok=True)
     synth.make_synthetic(outdir, tests, sd, truth, noise, seed, binary, jobs, cache, progress=False, name=name)

@@ -8,7 +8,9 @@ lab would deliver. Used by tests/decks/test_study.py and bench/study/.
 curve (ucs default), ``results: [names]`` for scalars); ``study_doc``: the study map (model section) used to
 run the truth; ``truth``: ``{"base": {var: value}, "effects": {name: {param: value}}, "vars": {var: text}}``.
 The noise is Gaussian, relative: every stress row of a curve is multiplied by (1 + noise N(0,1)), every
-scalar likewise (and given std = noise x value).
+scalar likewise (and given std = noise x value). A scalar is the truth run's value as the study extracts
+it from a simulated run (the peak of the smoothed record, not its raw maximum), so that the truth model
+reproduces the measurements up to the noise and nothing else (tests/decks/test_study.py checks it).
 """
 from __future__ import annotations
 
@@ -18,6 +20,7 @@ import os
 import numpy as np
 import yaml
 
+from . import extract
 from .runner import Runner
 from .study import Study, write_curve
 
@@ -73,7 +76,7 @@ def make_synthetic(outdir, tests, study_doc, truth, noise=0.02, seed=1, binary=N
         for nm in spec.get("results") or ([] if want_curve else (["tensile_strength_MPa"] if t.kind == "brazilian"
                                                                  else ["peak_strength_MPa"])):
             if nm in ("tensile_strength_MPa", "peak_strength_MPa"):
-                v = float(np.max(stress)) / 1e6 * (1.0 + noise * rng.standard_normal())
+                v = _extracted_peak(r, t.kind, study) * (1.0 + noise * rng.standard_normal())
                 results[nm] = {"value": round(v, 4), "std": round(noise * v, 4)}
             else:
                 raise ValueError(f"synthetic result '{nm}' not supported (curve observables come from the curve)")
@@ -88,6 +91,19 @@ def make_synthetic(outdir, tests, study_doc, truth, noise=0.02, seed=1, binary=N
     for f in (mpath, spath):
         os.remove(f)
     return path
+
+
+def _extracted_peak(result, kind, study):
+    """The peak stress (MPa) of a truth run as the study extracts it from a simulated run (seating rows
+    dropped, the moving average of `error: smoothing` rows): the scalar a synthetic lab reports is then the
+    truth model's own value times the noise. The raw maximum would sit above it by the run's row-to-row
+    fluctuation (2-4 % for the tiny specimens of the hidden-effect tests), a bias that no model state could
+    remove and that the base calibration would take for a change of strength."""
+    cfg = study.error_cfg or {}
+    c = extract.sim_curve(result, int(cfg.get("smoothing", 5)), float(cfg.get("seat_fraction", 0.01)), False, False)
+    o, _ = extract.observables(kind, c)
+    v = o["tensile_strength" if kind == "brazilian" else "peak_strength"]
+    return float(v) if np.isfinite(v) else float(np.max(c["stress"])) / 1e6
 
 
 def describe_truth(truth):
