@@ -10,6 +10,8 @@ every nearest-neighbour pair is a contact), linear contacts, local damping, a un
 in 2D a free hex specimen with parallel bonds on every touching pair (the bonded case), in 3D an
 unbonded fcc crystal filling a periodic box (the granular case, 6 contacts per sphere at every size);
 the rate is cleave's own "particle-steps/s" over the run loop. Prints one row per size and the spread of the time per particle-step relative to the median.
+With --repeat N the sizes are run in N rounds (each size once a round), so that the machine's drift
+falls on every size alike; each size's median is used.
 """
 import argparse
 import math
@@ -87,7 +89,8 @@ def main():
     ap.add_argument("--work", type=float, default=0,
                     help="particle-steps per run at least (more steps for small sizes: a run of a second or "
                          "two measures the machine's drift, not the engine)")
-    ap.add_argument("--repeat", type=int, default=1, help="runs per size; the median is used")
+    ap.add_argument("--repeat", type=int, default=1,
+                    help="rounds over all sizes (each size once a round); the median of a size's runs is used")
     a = ap.parse_args()
     cases = []
     if a.only in (None, "2d"):
@@ -95,12 +98,20 @@ def main():
     if a.only in (None, "3d"):
         cases += [(3, n) for n in (10000, 100000, 1000000)]
     rows = {}
+    # Rounds: every size once per round, so that a drift of the machine's speed (a shared VM's can
+    # move by a third within minutes) falls on all sizes alike instead of on the sizes run last.
+    runs = {case: [] for case in cases}
+    for k in range(a.repeat):
+        for dim, n in cases:
+            r = run(a.cleave, dim, n, max(a.steps, int(a.work / n)), a.threads)
+            runs[(dim, n)].append(r)
+            if a.repeat > 1:
+                print(f"  round {k + 1}: {dim}D {n:>8}: {r[0]:.3e} particle-steps/s", flush=True)
     print(f"{'dim':>3} {'target N':>9} {'atoms':>9} {'contacts':>9} {'bonds':>9} {'particle-steps/s':>17} {'ns/particle-step':>17}")
     for dim, n in cases:
-        steps = max(a.steps, int(a.work / n))
-        runs = [run(a.cleave, dim, n, steps, a.threads) for _ in range(a.repeat)]
-        rate = sorted(r[0] for r in runs)[len(runs) // 2]
-        atoms, nc, nb = runs[-1][1]
+        rs = runs[(dim, n)]
+        rate = sorted(r[0] for r in rs)[len(rs) // 2]
+        atoms, nc, nb = rs[-1][1]
         rows.setdefault(dim, []).append(1e9 / rate)
         print(f"{dim:>3} {n:>9} {atoms:>9} {nc:>9} {nb:>9} {rate:>17.3e} {1e9 / rate:>17.1f}", flush=True)
     for dim, ts in rows.items():

@@ -18,7 +18,9 @@
    bench/peers/esys_bonded.py, whose contact counts are touching frictional pairs + intact bonds +
    wall contacts).  Peers that cannot be run are listed with the reason.
 Timing is the engine's own 'Loop time' (run loop only, setup excluded; for Yade and ESyS the
-driver's wall time of its stepping loop after the first step).  Medians over --repeat runs.
+driver's wall time of its stepping loop after the first step).  Every run is repeated --repeat times
+in rounds (each run once a round, so that the machine's drift falls on all alike); the table gives
+medians, the ratio of the medians, and the median (and range) of the ratios within a round.
 """
 import argparse, os, re, shutil, statistics, subprocess, sys, tempfile, time
 
@@ -188,57 +190,76 @@ def main():
     print("uptime:", subprocess.run(["uptime"], capture_output=True, text=True).stdout.strip())
 
     results, notes = {}, []   # name -> list of run dicts
+    jobs = []                 # (name, fn), run in rounds below (each fn binds its own arguments)
 
-    def rep(name, fn):
-        runs = []
-        for i in range(a.repeat):
-            r = fn()
-            r["ps"] = r["n"] * r["steps"] / r["t"]
-            runs.append(r)
-            print(f"  {name:28s} run {i+1}: {r['ps']:.3e} particle-steps/s  ({r['t']:.2f} s)", flush=True)
-        results[name] = runs
-
-    rep("cleave granular 1t", lambda: run_cleave(exe, data, "granular", a.steps, 1, wd))
+    jobs.append(("cleave granular 1t", lambda: run_cleave(exe, data, "granular", a.steps, 1, wd)))
     peers = [p.strip() for p in a.peers.split(",") if p.strip()]
     if "lammps" in peers:
         lmp = ensure("lammps", not a.no_install, notes)
         if lmp:
             deck = os.path.join(PEERS_DIR, "in.lammps_granular")
-            rep("lammps granular 1 rank", lambda: run_lammps_like(lmp, deck, peer_data, a.steps, wd))
-    rep("cleave bonded 1t", lambda: run_cleave(exe, data, "bonded", bsteps, 1, wd))
-    rep("cleave bonded 2t", lambda: run_cleave(exe, data, "bonded", bsteps, 2, wd))
+            jobs.append(("lammps granular 1 rank",
+                         lambda lmp=lmp, deck=deck: run_lammps_like(lmp, deck, peer_data, a.steps, wd)))
+    jobs.append(("cleave bonded 1t", lambda: run_cleave(exe, data, "bonded", bsteps, 1, wd)))
+    jobs.append(("cleave bonded 2t", lambda: run_cleave(exe, data, "bonded", bsteps, 2, wd)))
     if "liggghts" in peers:
         lig = ensure("liggghts", not a.no_install, notes)
         deck = os.path.join(PEERS_DIR, "in.liggghts_granular")
         if lig and os.path.exists(deck):
-            try:
-                rep("liggghts granular 1 rank", lambda: run_lammps_like(lig, deck, peer_data, a.steps, wd))
-            except RuntimeError as e:
-                notes.append("liggghts: run failed: " + str(e).splitlines()[-1][:150])
+            jobs.append(("liggghts granular 1 rank",
+                         lambda lig=lig, deck=deck: run_lammps_like(lig, deck, peer_data, a.steps, wd)))
         elif lig:
             notes.append("liggghts: installed, but no deck bench/peers/in.liggghts_granular yet")
     # The bonded peers: Yade (one thread) and ESyS-Particle (one master + one worker).
     for peer, name, run in (("yade", "yade bonded 1 thread", run_yade), ("esys", "esys bonded 1 worker", run_esys)):
         exe_p = ensure(peer, not a.no_install, notes) if peer in peers else None
         if exe_p:
+            jobs.append((name, lambda run=run, exe_p=exe_p: run(exe_p, peer_data, bsteps, wd)))
+
+    # Rounds: every run once per round, so that a drift of the machine's speed between minutes (a
+    # shared VM's moved by a third within one invocation) falls on cleave and its peers alike. The
+    # ratio is given both of the medians and as the median of the ratios within a round.
+    failed = set()
+    for i in range(a.repeat):
+        for name, fn in jobs:
+            if name in failed:
+                continue
             try:
-                rep(name, lambda: run(exe_p, peer_data, bsteps, wd))
+                r = fn()
             except (RuntimeError, subprocess.TimeoutExpired) as e:
-                notes.append(f"{peer}: run failed: " + str(e).splitlines()[-1][:150])
+                notes.append(f"{name}: run failed: " + str(e).splitlines()[-1][:150])
+                failed.add(name)
+                results.pop(name, None)
+                continue
+            r["ps"] = r["n"] * r["steps"] / r["t"]
+            results.setdefault(name, []).append(r)
+            print(f"  {name:28s} round {i+1}: {r['ps']:.3e} particle-steps/s  ({r['t']:.2f} s)", flush=True)
 
     med = {k: statistics.median(r["ps"] for r in v) for k, v in results.items()}
-    print(f"\n| run | steps | particles | contacts start -> end | bonds start -> end | median particle-steps/s | cleave/peer |")
-    print("|---|---|---|---|---|---|---|")
+
+    def paired(k, ref):  # median over rounds of the ratio within a round
+        if ref not in results:
+            return ""
+        rs = [a_["ps"] / b_["ps"] for a_, b_ in zip(results[ref], results[k])]
+        return f"{statistics.median(rs):.2f} ({min(rs):.2f}-{max(rs):.2f})"
+
+    print(f"\n| run | steps | particles | contacts start -> end | bonds start -> end | median particle-steps/s "
+          f"| cleave/peer (of medians) | cleave/peer (median of rounds, range) |")
+    print("|---|---|---|---|---|---|---|---|")
     for k, v in results.items():
         r0 = v[0]
-        ratio = ""
+        ratio = pr = ""
         if not k.startswith("cleave"):
             ref = "cleave granular 1t" if "granular" in k else "cleave bonded 1t"
-            ratio = f"{med[ref] / med[k]:.2f}"
-        elif k == "cleave bonded 2t":
+            if ref in med:
+                ratio = f"{med[ref] / med[k]:.2f}"
+                pr = paired(k, ref)
+        elif k == "cleave bonded 2t" and "cleave bonded 1t" in med:
             ratio = f"2t/1t = {med[k] / med['cleave bonded 1t']:.2f}"
+            rs = [b_["ps"] / a_["ps"] for a_, b_ in zip(results["cleave bonded 1t"], v)]
+            pr = f"2t/1t = {statistics.median(rs):.2f} ({min(rs):.2f}-{max(rs):.2f})"
         print(f"| {k} | {r0['steps']} | {r0['n']} | {r0['c0']:.0f} -> {r0['c1']:.0f} | {r0['b0']:.0f} -> {r0['b1']:.0f} "
-              f"| {med[k]:.3e} | {ratio} |")
+              f"| {med[k]:.3e} | {ratio} | {pr} |")
     for n in notes:
         print("- " + n)
     print("uptime:", subprocess.run(["uptime"], capture_output=True, text=True).stdout.strip())

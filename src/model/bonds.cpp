@@ -12,10 +12,11 @@ uint64_t BondStore::order_key(size_t k) const {
   return (static_cast<uint64_t>(static_cast<uint32_t>(a)) << 32) | static_cast<uint32_t>(b);
 }
 
-void BondStore::prepare_buffers(int dim, const par::Chunks& ch) {
+void BondStore::prepare_buffers(int dim, const par::Chunks& ch, bool force_buffer) {
   const size_t n = ch.n;
   // Sized, not cleared: the style writes every bond's slots (zeros for broken bonds) each step.
-  if (fbuf.size() != size() * fstride(dim)) fbuf.assign(size() * fstride(dim), 0.0);
+  if (!force_buffer) std::vector<double>().swap(fbuf);
+  else if (fbuf.size() != size() * fstride(dim)) fbuf.assign(size() * fstride(dim), 0.0);
   if (fail.size() != size()) fail.assign(size(), 0);
   if (cross_version_ == version && cross_n_ == n && cross_dim_ == dim && chunks_.K == ch.K) return;
   // Chunk ranges need the bonds in the order of their lower particle index. Any other order is

@@ -61,7 +61,9 @@ private:
   static constexpr int fstride(int dim) { return dim == 2 ? 4 : 9; }
   std::vector<double> fbuf;
   std::vector<char> fail;              // per bond: failure mode found by the kernel (0 none)
-  void prepare_buffers(int dim, const par::Chunks& ch);
+  // force_buffer false: a kernel that scatters its forces itself (scatter_2d); fbuf is then released
+  // (1.2 MB for the 39,000 bonds of a 20,000-disk packing).
+  void prepare_buffers(int dim, const par::Chunks& ch, bool force_buffer = true);
   const size_t* chunk_bounds() const { return cbounds_.data(); }
   void scatter_forces(Particles& p, int dim, size_t lo, size_t hi);  // bonds [lo, hi) of one chunk
   // What scatter_forces does for one 2D bond between a and b with cross slot xs (cross_slots()[k]),

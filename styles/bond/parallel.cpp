@@ -574,7 +574,8 @@ class BondParallel : public BondStyle {
     const double dt = update ? sim.dt : 0.0;
     const size_t nb = B.size();
     const par::Chunks chunks(sim.particles.size(), D, sim.chunks);
-    B.prepare_buffers(D, chunks);
+    const bool simd2d = D == 2 && !sim.domain.periodic[0] && !sim.domain.periodic[1] && rate_c_ == 0;
+    B.prepare_buffers(D, chunks, !simd2d);  // (the lanes scatter their forces themselves: no fbuf)
     if (ebuf_.size() != nb) ebuf_.assign(nb, 0.0);
     const bool tally = sim.energy.tally;
     constexpr int st = BondStore::fstride(D);
@@ -583,7 +584,6 @@ class BondParallel : public BondStyle {
     const char* broken = B.broken.data();
     double* eb = ebuf_.data();
     double sums[2] = {0, 0};  // stored energy (when tallying), failures
-    const bool simd2d = D == 2 && !sim.domain.periodic[0] && !sim.domain.periodic[1] && rate_c_ == 0;
     Particles& parts = sim.particles;
     auto cross = [&](int c) { B.add_cross(parts, D, c); };
     if (simd2d) {

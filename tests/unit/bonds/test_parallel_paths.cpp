@@ -18,6 +18,7 @@ struct Outcome {
   std::vector<double> x, y, wz;
   int64_t nbroken = 0, ntensile = 0, nshear = 0;
   double bond_strain = 0;
+  size_t nbonds = 0, fbuf = 0;  // bonds, and doubles in the bond force buffer after the run
 };
 
 Outcome run(const std::string& bond_extra, int steps) {
@@ -47,6 +48,8 @@ Outcome run(const std::string& bond_extra, int steps) {
   }
   o.nbroken = sim.bonds.nbroken; o.ntensile = sim.bonds.ntensile; o.nshear = sim.bonds.nshear;
   for (size_t k = 0; k < sim.bonds.size(); ++k) o.bond_strain += sim.bond_style->energy(sim, k);
+  o.nbonds = sim.bonds.size();
+  o.fbuf = sim.bonds.fbuf.size();
   return o;
 }
 
@@ -63,6 +66,10 @@ TEST(BondParallelPaths, VectorisedAndScalar2DAgree) {
   }
   EXPECT_LT(dmax, 1e-12 * span);
   EXPECT_NEAR(a.bond_strain, b.bond_strain, 1e-9 * a.bond_strain);
+  // The vectorised path scatters its forces itself and holds no force buffer (peak memory, issue 6);
+  // the scalar path writes 4 doubles a bond there.
+  EXPECT_EQ(a.fbuf, 0u);
+  EXPECT_EQ(b.fbuf, 4 * b.nbonds);
 
   // To failure: the same bonds break in the same modes (a difference in the last bits could flip a
   // bond at its threshold, so counts are compared with a small tolerance).
