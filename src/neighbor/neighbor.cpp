@@ -62,7 +62,8 @@ void NeighborList::restore(const Simulation& sim, Saved s) {
 par::CrossTerms& NeighborList::cross_terms(int dim, const par::Chunks& ch) {
   const size_t n = first.empty() ? 0 : first.size() - 1;
   if (cversion_ != version_ || cdim_ != dim || cK_ != ch.K || cross_.first.size() != n + 1) {
-    std::vector<int> row(nbr.size());
+    std::vector<int>& row = prow_;
+    row.resize(nbr.size());
     for (size_t i = 0; i < n; ++i)
       for (int q = first[i]; q < first[i + 1]; ++q) row[static_cast<size_t>(q)] = static_cast<int>(i);
     cross_.build(nbr.size(), n, dim, [&](size_t q) {

@@ -32,6 +32,8 @@ class NeighborList {
   // partner's terms go to its cross slot and are added after all chunks (in pair order).
   // cross_terms() builds the slots for the current list (once per build).
   par::CrossTerms& cross_terms(int dim, const par::Chunks& ch);
+  // The row (particle i) of every pair, built with the cross slots: valid after cross_terms().
+  const int* pair_rows() const { return prow_.data(); }
   std::vector<double> scratch;  // block sums of the pair loop (core/parallel.hpp)
   size_t npairs() const { return nbr.size(); }
   bool needs_build(const Simulation& sim) const;
@@ -67,6 +69,7 @@ class NeighborList {
   uint64_t version_ = 0, cversion_ = ~0ull;  // list changes / cross slots built for
   int cdim_ = 0, cK_ = 0;
   par::CrossTerms cross_;
+  std::vector<int> prow_;  // row of each pair (pair_rows)
   std::vector<double> xh_, yh_, zh_;  // positions at the last build
   // Build buffers, kept between builds: cell of each particle (and its 3 cell coordinates), the
   // particles of cell c at cell_list_[cell_start_[c] .. cell_start_[c + 1]), one row buffer a thread.

@@ -173,6 +173,7 @@ void pair_loop(Simulation& sim, const Kernel& law_in) {
   const par::Chunks chunks(n, D2 ? 2 : 3, sim.chunks);
   par::CrossTerms& cross = nl.cross_terms(D2 ? 2 : 3, chunks);
   const int* xslot = cross.slot.data();
+  const int* prow = nl.pair_rows();
   double* xbuf = cross.buf.data();
   std::array<size_t, par::kMaxChunks + 1> rows{};
   for (int c = 0; c <= chunks.K; ++c) rows[static_cast<size_t>(c)] = chunks.lo(c);
@@ -218,36 +219,55 @@ void pair_loop(Simulation& sim, const Kernel& law_in) {
     li[nlive] = static_cast<int>(i);
     nlive += on ? 1 : 0;
   };
-  // In the plane without periodic x or y, simd::kLanes pairs of a row at a time; a group where a lane
-  // starts or stops touching (or is coincident) takes test_pair lane by lane, in order.
+  // In the plane without periodic x or y: one flat pass over the block's pairs, simd::kLanes at a
+  // time across row ends (the row of each pair from NeighborList::pair_rows), with no remainder per
+  // row; a group where a lane starts or stops touching (or is coincident) takes test_pair lane by
+  // lane, in order. The live pairs come out in the same order as row by row, and lrow is then found
+  // from their rows.
   const bool plane_lanes1 = D2 && !dom.periodic[0] && !dom.periodic[1];
+  if (D2 && plane_lanes1) {
+    constexpr int W = simd::kLanes;
+    using V = simd::Vd<W>;
+    const int q1 = first[hi];
+    int q = first[lo];
+    for (; q + W <= q1; q += W) {
+      const int* ii = prow + q;
+      const int* jj = nbr + q;
+      const V dx = simd::gather<W>(X, jj) - simd::gather<W>(X, ii), dy = simd::gather<W>(Y, jj) - simd::gather<W>(Y, ii);
+      const V rsum = simd::gather<W>(R, ii) + simd::gather<W>(R, jj);
+      const V d2 = dx * dx + dy * dy;
+      const int on = simd::bits<W>(d2 < rsum * rsum);
+      int was = 0;
+      for (int l = 0; l < W; ++l) was |= (touch[q + l] != 0) << l;
+      if (on != was || simd::any<W>(d2 == 0.0)) [[unlikely]] {
+        for (int l = 0; l < W; ++l)
+          test_pair(static_cast<size_t>(ii[l]), q + l, jj[l], dx[l], dy[l], 0.0, d2[l], (on >> l) & 1);
+        continue;
+      }
+      for (int l = 0; l < W; ++l) {
+        lv[nlive] = q + l;
+        li[nlive] = ii[l];
+        nlive += (on >> l) & 1;
+      }
+    }
+    for (; q < q1; ++q) {
+      const size_t i = static_cast<size_t>(prow[q]);
+      const int j = nbr[q];
+      const double dx = X[j] - X[i], dy = Y[j] - Y[i];
+      const double rsum = R[i] + R[j];
+      const double d2 = dx * dx + dy * dy;
+      test_pair(i, q, j, dx, dy, 0.0, d2, d2 < rsum * rsum);
+    }
+    int c = 0;
+    for (size_t i = lo; i < hi; ++i) {
+      while (c < nlive && static_cast<size_t>(li[c]) < i) ++c;
+      lrow[i - lo] = c;
+    }
+  } else
   for (size_t i = lo; i < hi; ++i) {
     lrow[i - lo] = nlive;
     const double xi = X[i], yi = Y[i], zi = D2 ? 0.0 : Z[i], ri = R[i];
     int q = first[i];
-    if constexpr (D2) {
-      constexpr int W = simd::kLanes;
-      if (plane_lanes1)
-        for (; q + W <= first[i + 1]; q += W) {
-          using V = simd::Vd<W>;
-          const int* jj = nbr + q;
-          const V dx = simd::gather<W>(X, jj) - xi, dy = simd::gather<W>(Y, jj) - yi;
-          const V rsum = ri + simd::gather<W>(R, jj);
-          const V d2 = dx * dx + dy * dy;
-          const int on = simd::bits<W>(d2 < rsum * rsum);
-          int was = 0;
-          for (int l = 0; l < W; ++l) was |= (touch[q + l] != 0) << l;
-          if (on != was || simd::any<W>(d2 == 0.0)) [[unlikely]] {
-            for (int l = 0; l < W; ++l) test_pair(i, q + l, jj[l], dx[l], dy[l], 0.0, d2[l], (on >> l) & 1);
-            continue;
-          }
-          for (int l = 0; l < W; ++l) {
-            lv[nlive] = q + l;
-            li[nlive] = static_cast<int>(i);
-            nlive += (on >> l) & 1;
-          }
-        }
-    }
     for (; q < first[i + 1]; ++q) {
       const int j = nbr[q];
       const double dx = dom.min_image(0, X[j] - xi), dy = dom.min_image(1, Y[j] - yi),
