@@ -233,7 +233,8 @@ void pair_loop(Simulation& sim, const Kernel& law_in) {
     for (; q + W <= q1; q += W) {
       const int* ii = prow + q;
       const int* jj = nbr + q;
-      const V dx = simd::gather<W>(X, jj) - simd::gather<W>(X, ii), dy = simd::gather<W>(Y, jj) - simd::gather<W>(Y, ii);
+      const V dx = simd::gather<W>(X, jj) - simd::gather<W>(X, ii);
+      const V dy = simd::gather<W>(Y, jj) - simd::gather<W>(Y, ii);
       const V rsum = simd::gather<W>(R, ii) + simd::gather<W>(R, jj);
       const V d2 = dx * dx + dy * dy;
       const int on = simd::bits<W>(d2 < rsum * rsum);
