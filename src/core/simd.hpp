@@ -113,6 +113,12 @@ inline Vd<W> drop(Vm<W> m, Vd<W> a) {
   return (Vd<W>)((Vm<W>)a & ~m);
 }
 
+// b ? x : y for one double, as bit operations (no branch, whatever the compiler's if-conversion).
+inline double pick(bool b, double x, double y) {
+  const uint64_t m = 0 - static_cast<uint64_t>(b);
+  return __builtin_bit_cast(double, (__builtin_bit_cast(uint64_t, x) & m) | (__builtin_bit_cast(uint64_t, y) & ~m));
+}
+
 template <int W>
 inline Vd<W> abs(Vd<W> a) {
   return (Vd<W>)((Vm<W>)a & INT64_MAX);

@@ -439,8 +439,10 @@ class BondParallel : public BondStyle {
     using namespace simd;
     using D = Vd<W>;
     using M = Vm<W>;
-    double* s[W];
-    for (int l = 0; l < W; ++l) s[l] = B.state + (k + l) * NSLOT2;
+    // The W bonds' records are consecutive: one base pointer, the lanes at fixed offsets from it.
+    double* const sb = B.state + k * NSLOT2;
+    auto F = [sb](int slot) { return strided<W>(sb + slot, NSLOT2); };
+    auto P = [sb](int slot, D v) { put_strided<W>(sb + slot, NSLOT2, v); };
     const int* ia = B.ia + k;
     const int* ib = B.ib + k;
     const double hd = 0.5 * dt;
@@ -465,40 +467,39 @@ class BondParallel : public BondStyle {
     const D Wr = wb * (lam - lm) - wa * lam;
     const D vrx = dvx - Wr * nmy, vry = dvy + Wr * nmx;
     const D vrn = vrx * nmx + vry * nmy;
-    const D kn = field<W>(s, KN), A = field<W>(s, AREA), ka = kn * A;
+    const D kn = F(KN), A = F(AREA), ka = kn * A;
     // (Without microcracks in the store, open is false in every lane and its terms fold away.)
-    const D apert = Cracks ? field<W>(s, APERT) : broadcast<W>(0.0);
+    const D apert = Cracks ? F(APERT) : broadcast<W>(0.0);
     const M open = Cracks ? apert > 0.0 : mask<W>(false);
     const M gone = simd::none<W>(B.broken + k) ? mask<W>(false) : flags<W>(B.broken + k);
 
     // an open microcrack: compression only, once closed
-    const D un = Cracks ? field<W>(s, UN) + keep<W>(open & ~gone & upd, dt * vrn) : broadcast<W>(0.0);
+    const D un = Cracks ? F(UN) + keep<W>(open & ~gone & upd, dt * vrn) : broadcast<W>(0.0);
     const D gap = un + apert;
     const D Fc = ka * keep<W>(gap < 0.0, gap);  // std::min(0.0, gap)
 
     // the parallel bond
     const D tx = -ny, ty = nx;
-    D n0x = field<W>(s, NX), n0y = field<W>(s, NY);
+    D n0x = F(NX), n0y = F(NY);
     const M fresh = (n0x == 0.0) & (n0y == 0.0);
     if constexpr (General) {
       n0x = sel<W>(fresh, nx, n0x);
       n0y = sel<W>(fresh, ny, n0y);
     }
-    const D Fsx0 = field<W>(s, FSX), Fsy0 = field<W>(s, FSY);
+    const D Fsx0 = F(FSX), Fsy0 = F(FSY);
     const M turn = n0x * nx + n0y * ny > -0.5;  // (a > 120 degree flip is no rotation)
     D fs0 = n0x * Fsy0 - n0y * Fsx0;
     if constexpr (General) fs0 = sel<W>(turn, fs0, Fsx0 * tx + Fsy0 * ty);
-    else if (dt == 0 || (bits<W>(pos) & bits<W>(posm) & bits<W>(turn) &
-                         (bits<W>(n0x != 0.0) | bits<W>(n0y != 0.0))) != kAll<W>) [[unlikely]]
+    else if (dt == 0 || bits<W>(pos & posm & turn & ((n0x != 0.0) | (n0y != 0.0))) != kAll<W>) [[unlikely]]
       return lanes_2d<W, Tally, Cracks, true>(B, k, dt, beta, tan_phi);
     const D dun = dt * vrn;
     const D inc_t = dt * (vrx * tx + vry * ty) - dun * (nmx * tx + nmy * ty);
-    const D fs = fs0 - field<W>(s, KS) * A * inc_t;
+    const D fs = fs0 - F(KS) * A * inc_t;
     D Fsx = fs * tx, Fsy = fs * ty;
     if constexpr (General) { Fsx = sel<W>(upd, Fsx, Fsx0); Fsy = sel<W>(upd, Fsy, Fsy0); }
-    const D Fn = field<W>(s, FN) + ka * dun;
-    const D I = field<W>(s, INER);
-    const D Mz = field<W>(s, MBZ) - kn * I * dt * (wb - wa);
+    const D Fn = F(FN) + ka * dun;
+    const D I = F(INER);
+    const D Mz = F(MBZ) - kn * I * dt * (wb - wa);
 
     // The strength tests multiplied through by A > 0 and I > 0, so that they need no division:
     //   sigma = Fn/A + beta |Mz| R/I >= sigma_c   <=>  Fn I + beta |Mz| R A >= sigma_c A I
@@ -507,19 +508,19 @@ class BondParallel : public BondStyle {
     // set-up evaluation, which keeps the stored force).
     D fs_abs = simd::abs<W>(fs);
     if constexpr (General) fs_abs = sel<W>(upd, fs_abs, simd::sqrt<W>(Fsx0 * Fsx0 + Fsy0 * Fsy0));
-    const M ten = Fn * I + beta * simd::abs<W>(Mz) * field<W>(s, RAD) * A >= field<W>(s, SIGC) * A * I,
-            shr = fs_abs >= field<W>(s, TAUC) * A - Fn * tan_phi;
+    const M ten = Fn * I + beta * simd::abs<W>(Mz) * F(RAD) * A >= F(SIGC) * A * I,
+            shr = fs_abs >= F(TAUC) * A - Fn * tan_phi;
     const M skip = open | gone;
     const M brk = ~skip & (ten | shr);  // fails at this step
     // State: a broken bond's loads stay cleared, an open microcrack carries only its closure force.
     // (A broken bond's normal follows its pair; nothing reads it.)
-    if constexpr (Cracks) simd::put<W>(s, UN, un);
-    simd::put<W>(s, FN, drop<W>(gone, sel<W>(open, Fc, Fn)));
-    simd::put<W>(s, FSX, drop<W>(skip, Fsx));
-    simd::put<W>(s, FSY, drop<W>(skip, Fsy));
-    simd::put<W>(s, MBZ, drop<W>(skip, Mz));
-    simd::put<W>(s, NX, nx);
-    simd::put<W>(s, NY, ny);
+    if constexpr (Cracks) P(UN, un);
+    P(FN, drop<W>(gone, sel<W>(open, Fc, Fn)));
+    P(FSX, drop<W>(skip, Fsx));
+    P(FSY, drop<W>(skip, Fsy));
+    P(MBZ, drop<W>(skip, Mz));
+    P(NX, nx);
+    P(NY, ny);
     const M zero = gone | brk;
     const D fs_t = Fsx * tx + Fsy * ty;
     const D Fx = sel<W>(open, -Fc * nx, -Fn * nx + Fsx), Fy = sel<W>(open, -Fc * ny, -Fn * ny + Fsy);
@@ -537,10 +538,10 @@ class BondParallel : public BondStyle {
         nf += mode != 0;
       }
     } else {
-      for (int l = 0; l < W; ++l) B.fail[k + l] = 0;
+      __builtin_memset(B.fail + k, 0, W);
     }
     if constexpr (Tally) {
-      const D ksa = field<W>(s, KS) * A, kb = kn * I;
+      const D ksa = F(KS) * A, kb = kn * I;
       const D e_pb = 0.5 * (Fn * Fn / ka + (Fsx * Fsx + Fsy * Fsy) / ksa + Mz * Mz / kb);
       const D e_mc = 0.5 * Fc * Fc / ka;
       const D eb = drop<W>(zero, sel<W>(open, e_mc, e_pb));

@@ -152,6 +152,7 @@ void pair_loop(Simulation& sim, const Kernel& law_in) {
   const double dt = sim.dt;
   const double mu = law.mu;
   const size_t n = p.size();
+  constexpr bool kLanes2 = D2 && !FD && !ROLL && LaneKernel<Kernel>;
   if (nl.first.size() != n + 1) return;  // no list yet (nothing to do before the first build)
   if (nl.hsize != hs)
     throw RuntimeError(fmt::format("contact history of {} values per pair, the loop expects {}", nl.hsize, hs));
@@ -225,6 +226,8 @@ void pair_loop(Simulation& sim, const Kernel& law_in) {
   // lane, in order. The live pairs come out in the same order as row by row, and lrow is then found
   // from their rows.
   const bool plane_lanes1 = D2 && !dom.periodic[0] && !dom.periodic[1];
+  // Pass 2 in lanes: the plane without dashpot or rolling resistance, no periodic x or y.
+  const bool lanes2 = kLanes2 && plane_lanes1;
   if (D2 && plane_lanes1) {
     constexpr int W = simd::kLanes;
     using V = simd::Vd<W>;
@@ -259,10 +262,14 @@ void pair_loop(Simulation& sim, const Kernel& law_in) {
       const double d2 = dx * dx + dy * dy;
       test_pair(i, q, j, dx, dy, 0.0, d2, d2 < rsum * rsum);
     }
-    int c = 0;
-    for (size_t i = lo; i < hi; ++i) {
-      while (c < nlive && static_cast<size_t>(li[c]) < i) ++c;
-      lrow[i - lo] = c;
+    // (Only the scalar pass 2 reads lrow; the lane pass 2 walks li. The search's loop exit is a
+    // misprediction for about every other row, so it is skipped when nothing reads it.)
+    if (!lanes2) {
+      int c = 0;
+      for (size_t i = lo; i < hi; ++i) {
+        while (c < nlive && static_cast<size_t>(li[c]) < i) ++c;
+        lrow[i - lo] = c;
+      }
     }
   } else
   for (size_t i = lo; i < hi; ++i) {
@@ -284,18 +291,29 @@ void pair_loop(Simulation& sim, const Kernel& law_in) {
   // PFC2D-style specimen), simd::kLanes pairs at a time (plane_lanes), their sums then added pair by
   // pair and row by row in the order of the loop below: the same bits.
   bool lanes_done = false;
-  if constexpr (D2 && !FD && !ROLL && LaneKernel<Kernel>) {
-    if (!dom.periodic[0] && !dom.periodic[1]) {
+  if constexpr (kLanes2) {
+    if (lanes2) {
       lanes_done = true;
       constexpr int W = simd::kLanes;
       size_t row = lo;
       double o0 = 0, o1 = 0, o5 = 0;  // row `row`'s own sum, added at the row's end
+      // The row's sum goes to its particle when the next live pair is in another row, without a
+      // branch: a loop or test on the row change mispredicts for about every other pair (rows hold
+      // one or two live pairs), so every pair stores the row's force back, changed only at a row
+      // change. Rows with no live pair are skipped: the loop above added +0.0 to them, which
+      // changes nothing, since a force summed from +0.0 (zero_forces) is never -0.0.
       auto apply = [&](int c, int l, int slipped, const auto& fo, const double* es, const double* et,
                        const int* jo) {
-        for (; row < static_cast<size_t>(li[c]); ++row) {
-          FX[row] += o0; FY[row] += o1; TZ[row] += o5;
-          o0 = o1 = o5 = 0;
-        }
+        const size_t r = static_cast<size_t>(li[c]);
+        const bool chg = r != row;
+        const double s0 = FX[row] + o0, s1 = FY[row] + o1, s5 = TZ[row] + o5;
+        FX[row] = simd::pick(chg, s0, FX[row]);
+        FY[row] = simd::pick(chg, s1, FY[row]);
+        TZ[row] = simd::pick(chg, s5, TZ[row]);
+        o0 = simd::pick(chg, 0.0, o0);
+        o1 = simd::pick(chg, 0.0, o1);
+        o5 = simd::pick(chg, 0.0, o5);
+        row = r;
         if ((slipped >> l) & 1) e_slip += es[l];
         if (tally) e_strain += et[l];
         o0 -= fo[0][l]; o1 -= fo[1][l]; o5 += fo[2][l];
@@ -309,7 +327,7 @@ void pair_loop(Simulation& sim, const Kernel& law_in) {
       };
       int c = 0;
       {
-        double fo[4][W], es[W], et[W];
+        double fo[4][W], es[W] = {}, et[W] = {};
         int jo[W];
         for (; c + W <= nlive; c += W) {
           const int sl = plane_lanes<W>(law, X, Y, VX, VY, WZ, R, nbr, lv, li, c, hist, update, tally, dt, mu, fo,
@@ -318,7 +336,7 @@ void pair_loop(Simulation& sim, const Kernel& law_in) {
         }
       }
       {
-        double fo[4][1], es[1], et[1];
+        double fo[4][1], es[1] = {}, et[1] = {};
         int jo[1];
         for (; c < nlive; ++c) {
           const int sl = plane_lanes<1>(law, X, Y, VX, VY, WZ, R, nbr, lv, li, c, hist, update, tally, dt, mu, fo,
