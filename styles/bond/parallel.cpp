@@ -549,10 +549,15 @@ class BondParallel : public BondStyle {
     }
     return nf;
   }
+  // The bond kernel's lane count. With AVX2 (four lanes a register) it runs two lanes: on Zen 3 four
+  // lanes made the bond section 9-20 % slower than two (bench/RESULTS.md, session 10), since most of
+  // its instructions are the per-lane loads, stores and scatter, which a 256-bit insert only makes
+  // dearer. AVX-512 keeps eight (faster on Zen 5, session 7). Any W gives the same bits.
+  static constexpr int kBondLanes = simd::kLanes == 4 ? 2 : simd::kLanes;
   template <bool Tally, bool Cracks>
   static double block_2d(const Block2D& B, size_t lo, size_t hi, double dt, double beta, double tan_phi,
                          int& nfail) {
-    constexpr int W = simd::kLanes;
+    constexpr int W = kBondLanes;
     int nf = 0;
     size_t k = lo;
     for (; k + W <= hi; k += W) nf += lanes_2d<W, Tally, Cracks>(B, k, dt, beta, tan_phi);
