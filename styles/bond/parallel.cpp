@@ -403,8 +403,9 @@ class BondParallel : public BondStyle {
     return 0;
   }
 
-  // The same 2D law over a block of bonds, W bonds at a time (core/simd.hpp: two lanes in the portable
-  // SSE2 build, four with AVX, eight with AVX-512; the remainder one at a time, with the same bits).
+  // The same 2D law over a block of bonds, W bonds at a time (core/simd.hpp; kBondLanes: two lanes in
+  // the portable SSE2 and the AVX2 builds, eight with AVX-512; the remainder one at a time, with the
+  // same bits).
   // Everything is computed for every bond and selected, nothing branches: open microcracks, broken
   // bonds and failures are masks. A failed bond gets its mode in fail[k] and keeps its loads in the
   // state; kernel() then takes its strain energy and clears it (rare, scalar). Not for periodic
@@ -549,10 +550,11 @@ class BondParallel : public BondStyle {
     }
     return nf;
   }
-  // The bond kernel's lane count. With AVX2 (four lanes a register) it runs two lanes: on Zen 3 four
-  // lanes made the bond section 9-20 % slower than two (bench/RESULTS.md, session 10), since most of
-  // its instructions are the per-lane loads, stores and scatter, which a 256-bit insert only makes
-  // dearer. AVX-512 keeps eight (faster on Zen 5, session 7). Any W gives the same bits.
+  // The bond kernel's lane count. With AVX2 (four lanes a register) it runs two lanes: on Zen 3 the
+  // bond section in four lanes was 9-22 % slower than the portable build's two in three of four paired
+  // rounds, and in two lanes 7-15 % faster (bench/RESULTS.md, session 10). Most of its instructions
+  // are per-lane loads, stores and the scatter, which a 256-bit insert only makes dearer. AVX-512
+  // keeps eight (faster on Zen 5, session 7). Any W gives the same bits.
   static constexpr int kBondLanes = simd::kLanes == 4 ? 2 : simd::kLanes;
   template <bool Tally, bool Cracks>
   static double block_2d(const Block2D& B, size_t lo, size_t hi, double dt, double beta, double tan_phi,

@@ -300,8 +300,8 @@ void pair_loop(Simulation& sim, const Kernel& law_in) {
       // The row's sum goes to its particle when the next live pair is in another row, without a
       // branch: a loop or test on the row change mispredicts for about every other pair (rows hold
       // one or two live pairs), so every pair stores the row's force back, changed only at a row
-      // change. Rows with no live pair are skipped: the loop above added +0.0 to them, which
-      // changes nothing, since a force summed from +0.0 (zero_forces) is never -0.0.
+      // change. Rows with no live pair are skipped (a flush loop over every row would add +0.0 to
+      // them, which changes nothing: a force summed from +0.0 by zero_forces is never -0.0).
       auto apply = [&](int c, int l, int slipped, const auto& fo, const double* es, const double* et,
                        const int* jo) {
         const size_t r = static_cast<size_t>(li[c]);
