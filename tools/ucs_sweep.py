@@ -123,9 +123,9 @@ def main():
     dirs = {}
     with cf.ThreadPoolExecutor(max_workers=a.j) as ex:
         # Longest first, so that with -j 2 no long specimen runs alone at the end: a run stops at 60 %
-        # post-peak, and its steps grow with its strength, which grows (roughly) with the flaw angle; the intact
-        # specimen is the strongest (session 9's full sweep: 139,200 steps intact, 128,800 at 90
-        # degrees, 108,400 at 0). The table keeps the order of --angles.
+        # post-peak, and its steps grow with its strength, which grows (roughly) with the flaw angle;
+        # the intact specimen is the strongest (session 9's full sweep: 139,200 steps intact, 128,800
+        # at 90 degrees, 108,400 at 0). The table keeps the order of --angles.
         order = sorted(angles, key=expected_cost, reverse=True)
         futs = [ex.submit(run_one, a.cleave, deck, ang, a.res, a.seed, out, extra, a.reuse, a.threads)
                 for ang in order]
