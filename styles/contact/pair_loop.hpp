@@ -65,13 +65,13 @@ concept LaneKernel = requires(const Kernel& k, simd::Vd<1> v) {
 };
 
 // Forces of W touching pairs in the plane (no dashpot, no rolling resistance, no periodic x or y):
-// pair c = c0 + l of the block's list, between row li[c] and nbr[lv[c]]. The shear spring is updated
-// in the history; the force on j and the two torques go to fo[4][W]; the slip energy of lane l to es[l]
-// (returned: the bits of the lanes that slipped) and, when tallying, its strain energy to et[l], for
-// the caller to add in pair order.
+// pair c = c0 + l of the block's list is pair q = lv[c] of the neighbour list, between its row prow[q]
+// and nbr[q]. The shear spring is updated in the history; the force on j and the two torques go to
+// fo[4][W]; the slip energy of lane l to es[l] (returned: the bits of the lanes that slipped) and,
+// when tallying, its strain energy to et[l], for the caller to add in pair order.
 template <int W, class Kernel>
 inline int plane_lanes(const Kernel& law, const double* X, const double* Y, const double* VX, const double* VY,
-                        const double* WZ, const double* R, const int* nbr, const int* lv, const int* li, int c0,
+                        const double* WZ, const double* R, const int* nbr, const int* lv, const int* prow, int c0,
                         double* hist, bool update, bool tally, double dt, double mu, double (*fo)[W], double* es,
                         double* et, int* jo) {
   using namespace simd;
@@ -80,7 +80,7 @@ inline int plane_lanes(const Kernel& law, const double* X, const double* Y, cons
   double* h[W];
   for (int l = 0; l < W; ++l) {
     const int q = lv[c0 + l];
-    ii[l] = li[c0 + l];
+    ii[l] = prow[q];
     jj[l] = nbr[q];
     jo[l] = jj[l];
     h[l] = hist + static_cast<size_t>(q) * 3;
@@ -190,12 +190,10 @@ void pair_loop(Simulation& sim, const Kernel& law_in) {
   // branch (`live`, by row); only a pair that starts or stops touching takes one (rare), to start
   // or clear its history. Pass 2 computes the forces of the listed pairs in the very order and with
   // the very operations of a single loop: the same bits.
-  thread_local std::vector<int> live, lrow, lowner;
+  thread_local std::vector<int> live, lrow;
   live.resize(static_cast<size_t>(first[hi] - first[lo]));
-  lowner.resize(live.size());
   lrow.resize(hi - lo + 1);
   int* lv = live.data();
-  int* li = lowner.data();  // the row of each listed pair
   int nlive = 0;
   // Pair q of row i: whether it touches, the start or end of a contact (rare), and its place in the list.
   auto test_pair = [&](size_t i, int q, int j, double dx, double dy, double dz, double d2, bool on) {
@@ -217,14 +215,13 @@ void pair_loop(Simulation& sim, const Kernel& law_in) {
       touch[q] = on ? 1 : 0;
     }
     lv[nlive] = q;
-    li[nlive] = static_cast<int>(i);
     nlive += on ? 1 : 0;
   };
   // In the plane without periodic x or y: one flat pass over the block's pairs, simd::kLanes at a
   // time across row ends (the row of each pair from NeighborList::pair_rows), with no remainder per
   // row; a group where a lane starts or stops touching (or is coincident) takes test_pair lane by
-  // lane, in order. The live pairs come out in the same order as row by row, and lrow is then found
-  // from their rows.
+  // lane, in order. The live pairs come out in the same order as row by row (and lrow, where the
+  // scalar pass 2 needs it, is found from their rows).
   const bool plane_lanes1 = D2 && !dom.periodic[0] && !dom.periodic[1];
   // Pass 2 in lanes: the plane without dashpot or rolling resistance, no periodic x or y.
   const bool lanes2 = kLanes2 && plane_lanes1;
@@ -250,7 +247,6 @@ void pair_loop(Simulation& sim, const Kernel& law_in) {
       }
       for (int l = 0; l < W; ++l) {
         lv[nlive] = q + l;
-        li[nlive] = ii[l];
         nlive += (on >> l) & 1;
       }
     }
@@ -262,12 +258,12 @@ void pair_loop(Simulation& sim, const Kernel& law_in) {
       const double d2 = dx * dx + dy * dy;
       test_pair(i, q, j, dx, dy, 0.0, d2, d2 < rsum * rsum);
     }
-    // (Only the scalar pass 2 reads lrow; the lane pass 2 walks li. The search's loop exit is a
+    // (Only the scalar pass 2 reads lrow; the lane pass 2 takes each pair's row from prow. The search's loop exit is a
     // misprediction for about every other row, so it is skipped when nothing reads it.)
     if (!lanes2) {
       int c = 0;
       for (size_t i = lo; i < hi; ++i) {
-        while (c < nlive && static_cast<size_t>(li[c]) < i) ++c;
+        while (c < nlive && static_cast<size_t>(prow[lv[c]]) < i) ++c;
         lrow[i - lo] = c;
       }
     }
@@ -304,7 +300,7 @@ void pair_loop(Simulation& sim, const Kernel& law_in) {
       // them, which changes nothing: a force summed from +0.0 by zero_forces is never -0.0).
       auto apply = [&](int c, int l, int slipped, const auto& fo, const double* es, const double* et,
                        const int* jo) {
-        const size_t r = static_cast<size_t>(li[c]);
+        const size_t r = static_cast<size_t>(prow[lv[c]]);
         const bool chg = r != row;
         const double s0 = FX[row] + o0, s1 = FY[row] + o1, s5 = TZ[row] + o5;
         FX[row] = simd::pick(chg, s0, FX[row]);
@@ -330,7 +326,7 @@ void pair_loop(Simulation& sim, const Kernel& law_in) {
         double fo[4][W], es[W] = {}, et[W] = {};
         int jo[W];
         for (; c + W <= nlive; c += W) {
-          const int sl = plane_lanes<W>(law, X, Y, VX, VY, WZ, R, nbr, lv, li, c, hist, update, tally, dt, mu, fo,
+          const int sl = plane_lanes<W>(law, X, Y, VX, VY, WZ, R, nbr, lv, prow, c, hist, update, tally, dt, mu, fo,
                                         es, et, jo);
           for (int l = 0; l < W; ++l) apply(c + l, l, sl, fo, es, et, jo);
         }
@@ -339,7 +335,7 @@ void pair_loop(Simulation& sim, const Kernel& law_in) {
         double fo[4][1], es[1] = {}, et[1] = {};
         int jo[1];
         for (; c < nlive; ++c) {
-          const int sl = plane_lanes<1>(law, X, Y, VX, VY, WZ, R, nbr, lv, li, c, hist, update, tally, dt, mu, fo,
+          const int sl = plane_lanes<1>(law, X, Y, VX, VY, WZ, R, nbr, lv, prow, c, hist, update, tally, dt, mu, fo,
                                         es, et, jo);
           apply(c, 0, sl, fo, es, et, jo);
         }
