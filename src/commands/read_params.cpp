@@ -15,10 +15,13 @@ namespace {
 
 void define_leaves(Simulation& sim, const Command& c, const YAML::Node& node, const std::string& prefix, int& defined,
                    int& kept) {
-  for (auto it = node.begin(); it != node.end(); ++it) {
-    std::string key = it->first.as<std::string>();
+  for (const auto& kv : node) {
+    // yaml-cpp's iterator yields a temporary pair of nodes: copy them (a Node is a handle), never bind
+    // a reference into the temporary.
+    const YAML::Node key_node = kv.first;
+    const YAML::Node v = kv.second;
+    std::string key = key_node.as<std::string>();
     std::string name = prefix.empty() ? key : prefix + "_" + key;
-    const YAML::Node& v = it->second;
     if (v.IsMap()) {
       define_leaves(sim, c, v, name, defined, kept);
       continue;
