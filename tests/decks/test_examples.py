@@ -71,17 +71,12 @@ def main():
         if r.returncode == 0:
             check("quick set: timestep auto 0.8", abs(dt_ratio(open(os.path.join(tmp, "a0", "log.cleave")).read())
                                                       - 0.8) < 1e-5, "")
-        short = os.path.join(tmp, "in.ucs_short")
-        with open(os.path.join(ROOT, "examples", "ucs_flaw", "in.ucs")) as f:
-            deck = f.read()
-        check("ucs deck has one run 2000000", deck.count("run          2000000") == 1, "")
-        with open(short, "w") as f:
-            f.write(deck.replace("run          2000000", "run          10"))
+        short = os.path.join(ROOT, "examples", "ucs_flaw", "in.ucs")
         for extra, want in ((["-var", "params", "red_sandstone_calibrated.yaml"], 1.0),
                             (["-var", "params", "red_sandstone_calibrated.yaml", "-var", "dt_safety", "0.5"], 0.5)):
             d = tempfile.mkdtemp(dir=tmp)
-            r2 = subprocess.run([cleave, "-in", short, "-var", "alpha", "intact", "-var", "res", "quick", "-screen",
-                                 "none"] + extra, cwd=d, capture_output=True, text=True, timeout=600,
+            r2 = subprocess.run([cleave, "-in", short, "-var", "alpha", "intact", "-var", "res", "quick", "-var",
+                                 "max_steps", "10", "-screen", "none"] + extra, cwd=d, capture_output=True, text=True, timeout=600,
                                 env=dict(os.environ, OMP_NUM_THREADS="1"))
             got = dt_ratio(open(os.path.join(d, "log.cleave")).read()) if r2.returncode == 0 else None
             check(f"timestep auto {want} with {' '.join(extra)}", got is not None and abs(got - want) < 1e-5,
