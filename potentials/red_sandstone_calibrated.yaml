@@ -13,7 +13,7 @@
 # bond/contact modulus ratio 1 of PFC practice is kept). The bond strengths are Table 3's, 50 +- 5 MPa.
 #
 # How it was found (one full-resolution run, then a similarity step). Start: the quick-resolution set
-# (moduli 4.4 GPa, strengths 76.5 +- 7.65 MPa). Full-resolution intact run, seed 7, code accb000:
+# (moduli 4.4 GPa, strengths 76.5 +- 7.65 MPa). Full-resolution intact run, seed 7, commit accb000:
 #   /tmp/cleave -in examples/ucs_flaw/in.ucs -var alpha intact -var res full -var seed 7 \
 #                -var params red_sandstone_calibrated_quick.yaml -threads 2
 # gave a peak of 120.8 MPa at 1.83 % strain and E_t50 = 6.99 GPa (2,551 cracks, 2,051 tensile),
@@ -52,13 +52,12 @@ params:
                          #   quasi-static: halving it changes the full-resolution intact peak (seed 7)
                          #   by -1.3 % (79.94 MPa at 0.10, 78.87 at 0.05); halving 0.08 by -0.3 %
                          #   (79.07, 78.83 at 0.04); halving 0.12 by -2.0 % (80.32, 78.70 at 0.06),
-                         #   too close to the 2 % limit (bench/RESULTS.md, sessions 5 and 6).
-                         #   Sessions 1-4 used 0.05, session 5 0.08.
+                         #   too close to the 2 % limit (bench/RESULTS.md, "Quasi-static loading").
   dt_safety: 1.0         # `timestep auto` fraction of the critical time step (the deck's default is 0.8).
-                         #   Stable to 1.8x (session 5). 1.0 against 0.8 at full resolution, 0.10 m/s:
+                         #   Stable to 1.8x, unstable at 2.0x. 1.0 against 0.8 at full resolution, 0.10 m/s:
                          #   intact peak -0.4 % (seed 7: 79.94 -> 79.64 MPa) and -0.5 % (seed 8:
                          #   81.17 -> 80.74), 0 degrees +0.03 % (seed 7), 45 degrees seed 8 58.45 MPa
                          #   against 58.69 / 59.66 / 59.88 at 0.7 / 0.8 / 0.9 (the crack path's own
                          #   scatter); the stress-strain curves agree to 0.01 % until cracking starts.
-                         #   20 % fewer steps (bench/RESULTS.md, session 7).
+                         #   20 % fewer steps (bench/RESULTS.md, "Quasi-static loading").
   seed: 7                # packing seed

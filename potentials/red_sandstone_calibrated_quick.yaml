@@ -21,7 +21,7 @@
 # value stays as in red_sandstone.yaml.
 # Quick-resolution result, mean of packing seeds 7, 8, 9 (runs c09): peak 80.0 MPa (target 80.43),
 # E_t50 5.13 GPa (target 5.02), peak strain 1.72 %; seed to seed the peak scatters by +-7 % (75.0, 86.8,
-# 78.3 MPa), code at 0e34d9d; at 23a1d3e (performance commits that reorder sums) 79.4 MPa and 5.15 GPa
+# 78.3 MPa), commit 0e34d9d; at 23a1d3e (floating-point sums ordered differently) 79.4 MPa and 5.15 GPa
 # (72.7, 87.3, 78.3 MPa). See examples/ucs_intact/README.md.
 # Valid for `res quick` only: at `res full` (porosity 0.16, 4.5 bonds per disk) the same set gives a
 # peak of 120.8 MPa and E_t50 6.99 GPa (seed 7); the full-resolution fit made from that run is
