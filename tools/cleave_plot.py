@@ -19,8 +19,8 @@ import os
 import sys
 
 sys.dont_write_bytecode = True  # no __pycache__ in the source tree
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 
+# tools/, this script's folder, is sys.path[0] when it runs as a script
 from cleave_post import observables as obs  # noqa: E402
 from cleave_post.dump import DumpError  # noqa: E402
 from cleave_post.logfile import LogError, thermo  # noqa: E402

@@ -20,11 +20,10 @@ import subprocess
 import sys
 import time
 
+from cleave_post import logfile, observables, plots  # tools/, this script's folder, is sys.path[0]
+
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
-sys.path.insert(0, HERE)
-
-from cleave_post import logfile, observables, plots  # noqa: E402
 
 ANGLES = ["0", "15", "30", "45", "60", "75", "90", "intact"]
 COLUMNS = ["dip_angle_deg", "peak_strength_MPa", "peak_strain_percent", "E_GPa", "n_cracks", "n_tensile",

@@ -42,7 +42,6 @@ from cleave_study import effects as fx  # noqa: E402
 from cleave_study import extract, hidden, objective, study, units  # noqa: E402
 
 PY = "/usr/bin/python3" if os.path.exists("/usr/bin/python3") else sys.executable
-CLI = os.path.join(TOOLS, "cleave_study", "cli.py")
 TESTS = []
 CLEAVE = None
 TMP = None
@@ -244,8 +243,8 @@ def compare_end_to_end():
                       {"id": "bz", "kind": "brazilian", "specimen": {"diameter_mm": 20},
                        "results": {"tensile_strength_MPa": {"value": 5.0, "std": 0.3}}}])
     sp = _study(d, m)
-    r = subprocess.run([PY, CLI, "compare", sp, "-j", str(JOBS), "-o", os.path.join(d, "report"), "--cleave", CLEAVE,
-                        "--cache", CACHE], capture_output=True, text=True)
+    r = subprocess.run([PY, "-m", "cleave_study", "compare", sp, "-j", str(JOBS), "-o", os.path.join(d, "report"), "--cleave", CLEAVE,
+                        "--cache", CACHE], capture_output=True, text=True, env=dict(os.environ, PYTHONPATH=TOOLS))
     assert r.returncode == 0, r.stderr[-1500:]
     with open(os.path.join(d, "report", "report.yaml")) as fh:
         rep = yaml.safe_load(fh)

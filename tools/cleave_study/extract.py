@@ -35,15 +35,11 @@ A ``brazilian`` test gives ``tensile_strength`` (MPa), the peak of 2F/(pi D t).
 from __future__ import annotations
 
 import math
-import os
-import sys
 import warnings
 
 import numpy as np
 
-HERE = os.path.dirname(os.path.abspath(__file__))
-sys.path.insert(0, os.path.normpath(os.path.join(HERE, "..")))
-from cleave_post import observables as ob  # noqa: E402
+from cleave_post import observables as ob
 
 UNITS = {"peak_strength": "MPa", "peak_strain": "%", "E_t50": "GPa", "E_s50": "GPa", "E_sc": "GPa",
          "poisson": "-", "cc_ratio": "-", "ci_ratio": "-", "cd_ratio": "-", "post_peak_drop": "-",

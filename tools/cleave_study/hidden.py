@@ -21,7 +21,7 @@ from . import synth
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 SOURCE = os.path.normpath(os.path.join(HERE, "..", ".."))
-CLI = os.path.join(HERE, "cli.py")
+TOOLS = os.path.dirname(HERE)
 
 # the true base: pb_emod x 1.25, bond strengths x 0.85 from the starting model (red_sandstone.yaml)
 TRUE_BASE = {"pb_emod": 43.75e9, "pb_tensile": 42.5e6, "pb_shear": 42.5e6, "pb_tensile_sd": 4.25e6,
@@ -121,9 +121,10 @@ def make(name, outdir, binary, jobs=2, cache=None, size="small", noise=0.02, see
 
 
 def cli(args, binary, log=None):
-    cmd = [sys.executable or "/usr/bin/python3", CLI] + args + ["--cleave", binary]
+    cmd = [sys.executable or "/usr/bin/python3", "-m", "cleave_study"] + args + ["--cleave", binary]
     t0 = time.time()
-    p = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    env = dict(os.environ, PYTHONPATH=os.pathsep.join(filter(None, [TOOLS, os.environ.get("PYTHONPATH")])))
+    p = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env)
     if log:
         with open(log, "w") as fh:
             fh.write(" ".join(cmd) + "\n" + p.stdout + "\n--- stderr ---\n" + p.stderr)

@@ -20,12 +20,12 @@ import time
 
 import numpy as np
 
+from cleave_post.logfile import LogError, thermo
+
 from . import effects as fx
 from .units import fmt, si
 
 HERE = os.path.dirname(os.path.abspath(__file__))
-sys.path.insert(0, os.path.normpath(os.path.join(HERE, "..")))
-from cleave_post.logfile import LogError, thermo  # noqa: E402
 
 COLUMNS = ["v_strain", "v_stress", "v_lateral", "nbroken", "ntensile", "nshear"]
 

@@ -1,13 +1,13 @@
-#!/usr/bin/python3
 """cleave compare | diagnose | calibrate: compare the model with measurements, find the missing effect.
 
     cleave compare   STUDY.yaml [-j N] [-o DIR]
     cleave diagnose  STUDY.yaml [-j N] [-o DIR]
     cleave calibrate STUDY.yaml --with EFFECT[,EFFECT] [-j N] [-o DIR]
 
-The cleave binary hands these sub-commands to ``/usr/bin/python3 <source>/tools/cleave_study/cli.py
-SUBCOMMAND ARGS...`` with CLEAVE_BINARY set to itself; run directly, give ``--cleave PATH`` (default:
-$CLEAVE_BINARY, else <source>/build/cleave). Reports go to DIR (default ``report/`` in the working
+The cleave binary hands these sub-commands to ``/usr/bin/python3 -m cleave_study SUBCOMMAND ARGS...``
+with PYTHONPATH=<source>/tools and CLEAVE_BINARY set to itself; run as ``PYTHONPATH=<source>/tools
+python3 -m cleave_study SUBCOMMAND ...``, give ``--cleave PATH`` (default: $CLEAVE_BINARY, else
+<source>/build/cleave). Reports go to DIR (default ``report/`` in the working
 directory); cleave runs are cached in DIR/runs (or --cache DIR, or $CLEAVE_STUDY_CACHE) by a hash of the
 template, parameter set, variables and binary. Documentation: docs/study.md.
 """
@@ -18,13 +18,10 @@ import os
 import sys
 import time
 
-HERE = os.path.dirname(os.path.abspath(__file__))
-sys.path.insert(0, os.path.dirname(HERE))
-
-from cleave_study import report, workflow  # noqa: E402
-from cleave_study.effects import EffectError  # noqa: E402
-from cleave_study.runner import RunError  # noqa: E402
-from cleave_study.study import StudyError  # noqa: E402
+from cleave_study import report, workflow
+from cleave_study.effects import EffectError
+from cleave_study.runner import RunError
+from cleave_study.study import StudyError
 
 
 def main(argv=None):
