@@ -2,6 +2,7 @@
 
 #include <cctype>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <unistd.h>
@@ -51,15 +52,18 @@ void help() {
 // `cleave compare|diagnose|calibrate STUDY.yaml ...`: the comparison workflow (tools/cleave_study) runs
 // in Python with Debian's numpy/matplotlib; it drives this same binary for every simulation.
 int run_study_tool(const std::vector<std::string>& args) {
-  std::string script = std::string(CLEAVE_SOURCE_DIR) + "/tools/cleave_study/cli.py";
-  if (!std::filesystem::exists(script)) {
-    std::fprintf(stderr, "ERROR: %s: the study tools are missing (%s)\n", args[0].c_str(), script.c_str());
+  std::string tools = std::string(CLEAVE_SOURCE_DIR) + "/tools";
+  if (!std::filesystem::exists(tools + "/cleave_study/__main__.py")) {
+    std::fprintf(stderr, "ERROR: %s: the study tools are missing (no %s/cleave_study)\n", args[0].c_str(),
+                 tools.c_str());
     return 1;
   }
   std::error_code ec;
   auto self = std::filesystem::read_symlink("/proc/self/exe", ec);
   if (!ec) setenv("CLEAVE_BINARY", self.c_str(), 1);
-  std::vector<std::string> argv_s = {"/usr/bin/python3", script};
+  const char* pythonpath = std::getenv("PYTHONPATH");
+  setenv("PYTHONPATH", (pythonpath && *pythonpath ? tools + ":" + pythonpath : tools).c_str(), 1);
+  std::vector<std::string> argv_s = {"/usr/bin/python3", "-m", "cleave_study"};
   argv_s.insert(argv_s.end(), args.begin(), args.end());
   std::vector<char*> argv;
   for (auto& s : argv_s) argv.push_back(s.data());
