@@ -1,5 +1,7 @@
 # Red sandstone, PFC2D parallel-bond meso-parameters of the reference study
-# (shared/reference/000_3f05651276dcf7fc.txt, Table 3) and every parameter the paper leaves unstated.
+# ("Experimental Study on Mechanical Properties of Prefabricated Single-Cracked Red Sandstone under
+# Uniaxial Compression", Research Article; README.md, References), its Table 3, and every parameter
+# the paper leaves unstated.
 # Read by decks with `read_params red_sandstone.yaml`; each leaf of `params:` becomes an index variable
 # (so `-var NAME VALUE` on the command line overrides it, which is how calibration runs work).
 # Values carry unit suffixes; cleave converts them to SI.

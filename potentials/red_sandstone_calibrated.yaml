@@ -1,8 +1,9 @@
 # Red sandstone, parallel-bonded disks, CALIBRATED at the paper's full resolution (res full: r_min
 # 0.2 mm, ratio 1.5, porosity 0.16, about 21,100 disks and 47,400 bonds) against the intact laboratory
-# test of the reference study (shared/reference/000_3f05651276dcf7fc.txt, Table 1: UCS 80.43 MPa,
-# E 5.02 GPa). Same keys as red_sandstone.yaml (Table 3 as printed), which is kept unchanged; the
-# coarse-resolution fit is red_sandstone_calibrated_quick.yaml.
+# test of the reference study ("Experimental Study on Mechanical Properties of Prefabricated
+# Single-Cracked Red Sandstone under Uniaxial Compression", Research Article; README.md, References;
+# Table 1: UCS 80.43 MPa, E 5.02 GPa). Same keys as red_sandstone.yaml (Table 3 as printed), which is
+# kept unchanged; the coarse-resolution fit is red_sandstone_calibrated_quick.yaml.
 #
 # Why Table 3 cannot be used as printed: a parallel bond of modulus E_bar fails in tension at a bond
 # strain sigma_c / E_bar, whatever its radius multiplier lambda. Table 3 gives 50 MPa / 35 GPa =

@@ -1,6 +1,7 @@
 # Red sandstone, parallel-bonded disks, CALIBRATED AT res quick (particles 3x the paper's; the deck's
-# default for res quick) against the intact laboratory test of the reference
-# study (shared/reference/000_3f05651276dcf7fc.txt, Table 1: UCS 80.43 MPa, E 5.02 GPa).
+# default for res quick) against the intact laboratory test of the reference study ("Experimental
+# Study on Mechanical Properties of Prefabricated Single-Cracked Red Sandstone under Uniaxial
+# Compression", Research Article; README.md, References; Table 1: UCS 80.43 MPa, E 5.02 GPa).
 # Same keys as red_sandstone.yaml (Table 3 as printed), which is kept unchanged.
 #
 # Why Table 3 cannot be used as printed: a parallel bond of modulus E_bar fails in tension at a bond
