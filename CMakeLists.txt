@@ -15,10 +15,10 @@ option(CLEAVE_OPENMP "Use OpenMP threads" ON)
 option(CLEAVE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(CLEAVE_FUZZ "Build libFuzzer harnesses (needs clang)" OFF)
 
+include(GNUInstallDirs)
+
 # Every dependency comes from Debian's -dev packages (tools/setup.sh); nothing is downloaded here.
-find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(fmt REQUIRED)
-find_package(spdlog REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(HDF5 REQUIRED COMPONENTS C)
 if(CLEAVE_OPENMP)
@@ -56,10 +56,14 @@ list(FILTER CLEAVE_SOURCES EXCLUDE REGEX "/src/app/")
 add_library(cleave_objects OBJECT ${CLEAVE_SOURCES})
 target_include_directories(cleave_objects PUBLIC ${PROJECT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR}/styles)
 target_compile_options(cleave_objects PRIVATE ${CLEAVE_WARNINGS})
-target_compile_definitions(cleave_objects PUBLIC CLEAVE_VERSION="${PROJECT_VERSION}"
-  CLEAVE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_compile_definitions(cleave_objects PUBLIC CLEAVE_VERSION="${PROJECT_VERSION}")
+# The data directory (core/paths.cpp): the installed share/cleave found from the executable, else the
+# source tree (a binary run from its build directory). Only paths.cpp sees the source path.
+file(RELATIVE_PATH CLEAVE_DATA_RELDIR "/${CMAKE_INSTALL_BINDIR}" "/${CMAKE_INSTALL_DATADIR}/cleave")
+set_source_files_properties(${PROJECT_SOURCE_DIR}/src/core/paths.cpp PROPERTIES COMPILE_DEFINITIONS
+  "CLEAVE_SOURCE_DIR=\"${PROJECT_SOURCE_DIR}\";CLEAVE_DATA_RELDIR=\"${CLEAVE_DATA_RELDIR}\"")
 set_target_properties(cleave_objects PROPERTIES POSITION_INDEPENDENT_CODE ON)
-target_link_libraries(cleave_objects PUBLIC Eigen3::Eigen fmt::fmt spdlog::spdlog yaml-cpp ${HDF5_C_LIBRARIES})
+target_link_libraries(cleave_objects PUBLIC fmt::fmt yaml-cpp ${HDF5_C_LIBRARIES})
 target_include_directories(cleave_objects SYSTEM PUBLIC ${HDF5_C_INCLUDE_DIRS})
 if(OpenMP_CXX_FOUND)
   target_link_libraries(cleave_objects PUBLIC OpenMP::OpenMP_CXX)
@@ -72,6 +76,14 @@ set_target_properties(cleave_lib PROPERTIES OUTPUT_NAME cleave)
 add_executable(cleave src/app/main.cpp)
 target_link_libraries(cleave PRIVATE cleave_objects)
 set_target_properties(cleave PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+
+# `cmake --install BUILD --prefix P`: P/bin/cleave and its data, P/share/cleave/{potentials,tools}, laid
+# out as in the source tree (the study templates are tools/cleave_study/templates).
+install(TARGETS cleave RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY potentials DESTINATION ${CMAKE_INSTALL_DATADIR}/cleave)
+install(DIRECTORY tools/cleave_study tools/cleave_post DESTINATION ${CMAKE_INSTALL_DATADIR}/cleave/tools
+  PATTERN __pycache__ EXCLUDE PATTERN "*.pyc" EXCLUDE)
+install(PROGRAMS tools/cleave_plot.py tools/ucs_sweep.py DESTINATION ${CMAKE_INSTALL_DATADIR}/cleave/tools)
 
 if(CLEAVE_TESTS)
   enable_testing()

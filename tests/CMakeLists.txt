@@ -6,6 +6,7 @@ file(GLOB_RECURSE CLEAVE_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_D
 add_executable(cleave_tests ${CLEAVE_TEST_SOURCES})
 target_link_libraries(cleave_tests PRIVATE cleave_objects GTest::gtest GTest::gtest_main)
 target_compile_definitions(cleave_tests PRIVATE CLEAVE_TEST_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
+  CLEAVE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   CLEAVE_BINARY="$<TARGET_FILE:cleave>")
 add_dependencies(cleave_tests cleave)
 gtest_discover_tests(cleave_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600
@@ -50,3 +51,9 @@ foreach(h deck expression manifest)
   add_test(NAME fuzz_replay_${h} COMMAND fuzz_replay_${h} ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus/${h})
   set_tests_properties(fuzz_replay_${h} PROPERTIES LABELS fuzz TIMEOUT 600)
 endforeach()
+
+# `cmake --install` of this build to a temporary prefix, then `cleave compare` of a tiny study by the
+# installed binary from an empty folder: it must use the installed data, not the source tree.
+add_test(NAME install_compare COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/test_install.sh
+  ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+set_tests_properties(install_compare PROPERTIES TIMEOUT 600)

@@ -7,6 +7,7 @@
 #include <fmt/format.h>
 #include <yaml-cpp/yaml.h>
 
+#include "core/paths.hpp"
 #include "core/simulation.hpp"
 #include "input/input.hpp"
 
@@ -43,10 +44,10 @@ void cmd_read_params(Simulation& sim, const Command& c) {
   std::string file = a.word("parameter file");
   a.expect_end();
   if (!sim.input) c.fail("variables are not available");
-  // Relative names are tried as given, then under the project's potentials/ folder.
+  // Relative names are tried as given, then under potentials/ of the data directory (core/paths.hpp).
   std::string path = file;
   if (!std::filesystem::exists(path)) {
-    std::string alt = std::string(CLEAVE_SOURCE_DIR) + "/potentials/" + file;
+    std::string alt = (data_dir() / "potentials" / file).string();
     if (std::filesystem::exists(alt)) path = alt;
     else c.fail_at(0, fmt::format("cannot open parameter file '{}': No such file or directory", file));
   }

@@ -10,6 +10,7 @@
 
 #include <fmt/format.h>
 
+#include "core/paths.hpp"
 #include "core/simulation.hpp"
 #include "input/input.hpp"
 
@@ -36,6 +37,7 @@ void list_styles(const char* title) {
 
 void help() {
   usage(stdout);
+  std::printf("Data directory (potentials/, tools/; $CLEAVE_DATA_DIR overrides): %s\n\n", data_dir().c_str());
   std::printf("Commands:\n");
   for (auto& [name, e] : command_registry()) std::printf("  %-16s %s\n", name.c_str(), e.doc.c_str());
   std::printf("  (deck language: variable next jump label if include print log echo clear quit)\n\n");
@@ -50,19 +52,21 @@ void help() {
 }  // namespace
 
 // `cleave compare|diagnose|calibrate STUDY.yaml ...`: the comparison workflow (tools/cleave_study) runs
-// in Python with Debian's numpy/matplotlib; it drives this same binary for every simulation.
+// in Python with Debian's numpy/matplotlib; it drives this same binary (CLEAVE_BINARY) for every
+// simulation and reads the templates and potentials of the same data directory (CLEAVE_DATA_DIR).
 int run_study_tool(const std::vector<std::string>& args) {
-  std::string tools = std::string(CLEAVE_SOURCE_DIR) + "/tools";
-  if (!std::filesystem::exists(tools + "/cleave_study/__main__.py")) {
-    std::fprintf(stderr, "ERROR: %s: the study tools are missing (no %s/cleave_study)\n", args[0].c_str(),
-                 tools.c_str());
+  const std::filesystem::path data = data_dir(), tools = tools_dir();
+  if (!std::filesystem::exists(tools / "cleave_study" / "__main__.py")) {
+    std::fprintf(stderr, "ERROR: %s: the study tools are missing (no %s/cleave_study; the data directory is %s)\n",
+                 args[0].c_str(), tools.c_str(), data.c_str());
     return 1;
   }
   std::error_code ec;
   auto self = std::filesystem::read_symlink("/proc/self/exe", ec);
   if (!ec) setenv("CLEAVE_BINARY", self.c_str(), 1);
+  setenv("CLEAVE_DATA_DIR", data.c_str(), 1);
   const char* pythonpath = std::getenv("PYTHONPATH");
-  setenv("PYTHONPATH", (pythonpath && *pythonpath ? tools + ":" + pythonpath : tools).c_str(), 1);
+  setenv("PYTHONPATH", (pythonpath && *pythonpath ? tools.string() + ":" + pythonpath : tools.string()).c_str(), 1);
   std::vector<std::string> argv_s = {"/usr/bin/python3", "-m", "cleave_study"};
   argv_s.insert(argv_s.end(), args.begin(), args.end());
   std::vector<char*> argv;

@@ -35,6 +35,7 @@ import os
 
 import yaml
 
+from .paths import EFFECTS
 from .units import fmt, si
 
 HOOK_APPEND_SUFFIX = "_extra"
@@ -181,8 +182,7 @@ class _Num(float):
 
 
 def default_catalogue_dirs():
-    here = os.path.dirname(os.path.abspath(__file__))
-    return [os.path.normpath(os.path.join(here, "..", "..", "potentials", "effects"))]
+    return [EFFECTS]
 
 
 def load_catalogue(paths=None):

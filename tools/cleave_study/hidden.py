@@ -18,9 +18,9 @@ import time
 import yaml
 
 from . import synth
+from .paths import POTENTIALS
 
 HERE = os.path.dirname(os.path.abspath(__file__))
-SOURCE = os.path.normpath(os.path.join(HERE, "..", ".."))
 TOOLS = os.path.dirname(HERE)
 
 # the true base: pb_emod x 1.25, bond strengths x 0.85 from the starting model (red_sandstone.yaml)
@@ -97,7 +97,7 @@ def study_doc(size="small"):
     return {
         "name": "hidden",
         "measurements": "measurements.yaml",
-        "model": {"params": os.path.join(SOURCE, "potentials", "red_sandstone.yaml"),
+        "model": {"params": os.path.join(POTENTIALS, "red_sandstone.yaml"),
                   "vars": {"rmin": rmin, "porosity": 0.21},
                   "loading": {"reference_strain_rate": rate, "platen_speed": 0.1}},
         "free": {"pb_emod": {"min": "10GPa", "max": "100GPa", "log": True},

@@ -31,11 +31,10 @@ import numpy as np
 import yaml
 
 from . import effects as fx
+from .paths import POTENTIALS, TEMPLATES
 from .units import si
 
 KINDS = ("ucs", "brazilian")
-HERE = os.path.dirname(os.path.abspath(__file__))
-SOURCE = os.path.normpath(os.path.join(HERE, "..", ".."))
 
 # manifest scalar name -> (observable, factor to its unit)
 SCALARS = {
@@ -287,7 +286,7 @@ class Study:
         p = m["params"]
         cand = self._path(p)
         if not os.path.exists(cand):
-            alt = os.path.join(SOURCE, "potentials", p)
+            alt = os.path.join(POTENTIALS, p)
             cand = alt if os.path.exists(alt) else cand
         if not os.path.exists(cand):
             raise StudyError(f"{path}: parameter set '{p}' not found")
@@ -301,7 +300,7 @@ class Study:
         self.templates = {}
         for kind in KINDS:
             t = (m.get("templates") or {}).get(kind)
-            self.templates[kind] = self._path(t) if t else os.path.join(HERE, "templates", f"{kind}.in")
+            self.templates[kind] = self._path(t) if t else os.path.join(TEMPLATES, f"{kind}.in")
         self.fixed_vars = {str(k): v for k, v in (m.get("vars") or {}).items()}
         self.geometry_scale = float(m.get("geometry_scale", 1.0))
         self.min_flaw_width = si(m["min_flaw_width"], "model.min_flaw_width") if "min_flaw_width" in m else None
