@@ -1,6 +1,6 @@
 """Post-processing of cleave output: thermo logs, text and local dumps, stress-strain observables, plots.
 
-Runs with Debian's python3 and numpy/matplotlib only (``/usr/bin/python3``). Modules:
+Runs with Debian's python3 and numpy/scipy/matplotlib only (``/usr/bin/python3``). Modules:
 
 * :mod:`cleave_post.logfile` - ``read_log(path)``: every thermo block of ``log.cleave`` as dicts of arrays.
 * :mod:`cleave_post.dump` - ``read_dump``/``read_series``/``read_frame``: atom and local dump snapshots.

@@ -35,10 +35,12 @@ from __future__ import annotations
 import math
 
 import numpy as np
+from scipy import stats
+from scipy.ndimage import uniform_filter1d
 
 __all__ = ["peak", "loading_start", "pre_peak", "tangent_modulus", "secant_modulus", "poisson_ratio",
-           "lateral_sign", "volumetric_strain", "tangent_modulus_curve", "effective_window", "linear_stage",
-           "stages", "post_peak_drop"]
+           "lateral_sign", "volumetric_strain", "tangent_modulus_curve", "window_sum", "effective_window",
+           "linear_stage", "stages", "post_peak_drop"]
 
 
 def _clean(*arrays):
@@ -89,7 +91,10 @@ def pre_peak(strain, stress, *others):
 
 
 def _crossing(e, s, level):
-    """Strain and index where ``s`` first reaches ``level`` (linear interpolation), or (nan, -1)."""
+    """Strain and index where ``s`` first reaches ``level`` (linear interpolation), or (nan, -1).
+
+    Hand-written: np.interp inverts only a monotonic record, and a stress record is not monotonic (the
+    first crossing is wanted, not an interpolation over every row)."""
     above = np.nonzero(s >= level)[0]
     if len(above) == 0:
         return math.nan, -1
@@ -119,11 +124,11 @@ def _band(e, s, level, window, sigma_c):
 
 
 def _slope(x, y):
+    """Least-squares slope of y against x (nan when x does not vary)."""
     x = np.asarray(x, float)
-    y = np.asarray(y, float)
-    xm = x - x.mean()
-    d = float(np.dot(xm, xm))
-    return float(np.dot(xm, y - y.mean()) / d) if d > 0 else math.nan
+    if len(x) < 2 or np.ptp(x) == 0:
+        return math.nan
+    return float(stats.linregress(x, np.asarray(y, float)).slope)
 
 
 def tangent_modulus(strain, stress, level=0.5, window=0.2):
@@ -225,16 +230,17 @@ def tangent_modulus_curve(strain, stress, window=0.08, n_grid=401, min_rows=7):
     eg = np.linspace(e[0], e[-1], n_grid)
     sg = np.interp(eg, e, s)
     k = max(1, int(round(window * (n_grid - 1) / 2)))
-    # Windowed sums by cumulative sums: slope = (n Sxy - Sx Sy) / (n Sxx - Sx^2).
-    c = lambda v: np.concatenate([[0.0], np.cumsum(v)])  # noqa: E731
-    cx, cy, cxx, cxy = c(eg), c(sg), c(eg * eg), c(eg * sg)
-    i = np.arange(n_grid)
-    lo, hi = np.clip(i - k, 0, n_grid - 1), np.clip(i + k, 0, n_grid - 1) + 1
-    n = hi - lo
-    sx, sy, sxx, sxy = cx[hi] - cx[lo], cy[hi] - cy[lo], cxx[hi] - cxx[lo], cxy[hi] - cxy[lo]
+    # Windowed sums: slope = (n Sxy - Sx Sy) / (n Sxx - Sx^2).
+    n, sx, sy, sxx, sxy = (window_sum(v, k) for v in (np.ones(n_grid), eg, sg, eg * eg, eg * sg))
     with np.errstate(invalid="ignore", divide="ignore"):
         et = (n * sxy - sx * sy) / (n * sxx - sx * sx)
     return eg, sg, et
+
+
+def window_sum(v, h):
+    """Sums of ``v`` over the centred windows of rows ``i - h .. i + h``, truncated at the ends (the rows
+    beyond an end count as zeros: ``window_sum(ones, h)`` is the number of rows of each window)."""
+    return uniform_filter1d(np.asarray(v, float), 2 * int(h) + 1, mode="constant", cval=0.0) * (2 * int(h) + 1)
 
 
 def effective_window(rows, window=0.08, min_rows=7):
@@ -277,6 +283,10 @@ def _knee(x, y, rising_first):
     linear stage). The knee xk is scanned over every interior x and refined between grid points by a
     parabola through the residual sums of squares of the best point and its neighbours. Returns xk, or
     None when no admissible fit exists.
+
+    A scan, not scipy.optimize: the residual sum of squares of a knee position has several local minima
+    on a noisy E_t curve and steps between grid points, so a local minimiser would stop at whichever
+    minimum is nearest its start; each fit of the scan is np.linalg.lstsq.
     """
     n = len(x)
     if n < 4:

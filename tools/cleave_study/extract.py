@@ -60,16 +60,13 @@ BZ_OBS = ["tensile_strength"]
 
 
 def smooth(y, k):
+    """Centred moving average over ``k`` rows (``2 (k // 2) + 1``: an even ``k`` takes one row more), the
+    window shrinking at the ends to the rows there are."""
     y = np.asarray(y, float)
     k = int(k)
     if k <= 1 or len(y) < 3:
         return y.copy()
-    h = k // 2
-    c = np.concatenate([[0.0], np.cumsum(y)])
-    i = np.arange(len(y))
-    lo = np.clip(i - h, 0, len(y))
-    hi = np.clip(i + h + 1, 0, len(y))
-    return (c[hi] - c[lo]) / (hi - lo)
+    return ob.window_sum(y, k // 2) / ob.window_sum(np.ones(len(y)), k // 2)
 
 
 def prepare(strain, stress, lateral=None, smoothing=5, seat_fraction=0.01, cracks=None):
@@ -103,6 +100,8 @@ def prepare(strain, stress, lateral=None, smoothing=5, seat_fraction=0.01, crack
 
 
 def _post80(e, s):
+    """(eps_80 - eps_c) / eps_c, eps_80 the first post-peak strain where the stress falls below 80 % of the
+    peak (interpolated; a first crossing of a non-monotonic record, which np.interp cannot invert)."""
     ip = int(np.argmax(s))
     sc, ec = float(s[ip]), float(e[ip])
     if ec <= 0:

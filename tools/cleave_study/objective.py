@@ -21,6 +21,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
+from scipy import stats
 
 from . import extract
 
@@ -162,46 +163,7 @@ class Evaluator:
 
 
 # ---------------------------------------------------------------------------------------------------------
-# The significance of an added effect: the extra-sum-of-squares F test of nested least-squares fits (no scipy)
-
-def _betacf(a, b, x, itmax=300, eps=3e-14):
-    """Continued fraction of the regularised incomplete beta function (Lentz; Numerical Recipes 6.4)."""
-    tiny = 1e-300
-    qab, qap, qam = a + b, a + 1.0, a - 1.0
-    c, d = 1.0, 1.0 - qab * x / qap
-    d = 1.0 / (d if abs(d) > tiny else tiny)
-    h = d
-    for m in range(1, itmax + 1):
-        m2 = 2 * m
-        aa = m * (b - m) * x / ((qam + m2) * (a + m2))
-        d = 1.0 + aa * d
-        d = 1.0 / (d if abs(d) > tiny else tiny)
-        c = 1.0 + aa / c
-        c = c if abs(c) > tiny else tiny
-        h *= d * c
-        aa = -(a + m) * (qab + m) * x / ((a + m2) * (qap + m2))
-        d = 1.0 + aa * d
-        d = 1.0 / (d if abs(d) > tiny else tiny)
-        c = 1.0 + aa / c
-        c = c if abs(c) > tiny else tiny
-        de = d * c
-        h *= de
-        if abs(de - 1.0) < eps:
-            break
-    return h
-
-
-def betainc(a, b, x):
-    """Regularised incomplete beta function I_x(a, b)."""
-    if x <= 0.0:
-        return 0.0
-    if x >= 1.0:
-        return 1.0
-    lbt = math.lgamma(a + b) - math.lgamma(a) - math.lgamma(b) + a * math.log(x) + b * math.log(1.0 - x)
-    if x < (a + 1.0) / (a + b + 2.0):
-        return math.exp(lbt) * _betacf(a, b, x) / a
-    return 1.0 - math.exp(lbt) * _betacf(b, a, 1.0 - x) / b
-
+# The significance of an added effect: the extra-sum-of-squares F test of nested least-squares fits
 
 def f_test(chi2_base, chi2_effect, p, nu):
     """Does a fit with p more parameters (nu degrees of freedom left) lower chi^2 by more than noise would?
@@ -219,7 +181,5 @@ def f_test(chi2_base, chi2_effect, p, nu):
         if s2 <= 0.0:
             return (math.inf, 0.0, 0.0) if d > 0 else (0.0, 1.0, 0.0)
         F = (d / p) / s2
-        return F, betainc(0.5 * nu, 0.5 * p, nu / (nu + p * F)), s2
-    F = d / p
-    big = 1e7   # F(p, infinity) = chi^2(p) / p
-    return F, betainc(0.5 * big, 0.5 * p, big / (big + p * F)), 1.0
+        return F, float(stats.f.sf(F, p, nu)), s2
+    return d / p, float(stats.chi2.sf(d, p)), 1.0

@@ -15,6 +15,11 @@ batch of runs) and the damping reset. A fit stops after three failed steps in a 
 after two steps gaining less than ``tol`` (1 %), or when the step of a fresh Jacobian is below 0.002 in
 every coordinate. :class:`LM` advances one fit step by step, so
 that :func:`run_lms` can send the trial points of several fits to the pool in one batch.
+
+Hand-written, not scipy.optimize.least_squares: that evaluates one point at a time and estimates a new
+Jacobian by finite differences on every step, whereas each evaluation here is a set of DEM runs: the trial
+points of several fits and of two damping levels go to the pool of cleave runs in one batch, and the
+Jacobian is kept current by Broyden updates from runs already made. The linear algebra is numpy's.
 """
 from __future__ import annotations
 
@@ -101,6 +106,10 @@ class Space:
 
 
 def _solve(J, rw, z, lam, max_step):
+    """The damped step of the module doc: clipped to ``max_step`` per coordinate, the coordinates it pushes
+    past a bound held there and the rest solved again. Not scipy.optimize.lsq_linear, which solves the
+    box-constrained problem exactly: a different step, and the calibrations of the study tests were
+    validated with this one."""
     p = J.shape[1]
     free = np.ones(p, bool)
     dz = np.zeros(p)
