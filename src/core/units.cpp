@@ -2,38 +2,21 @@
 
 #include <charconv>
 #include <cmath>
-#include <utility>
 
 namespace cleave {
 
 namespace {
 struct Suffix {
+  Quantity q;
   const char* text;
   double factor;
 };
-// Longest suffixes first within a kind so "mm" wins over "m".
-constexpr Suffix kLength[] = {{"km", 1e3}, {"cm", 1e-2}, {"mm", 1e-3}, {"um", 1e-6}, {"nm", 1e-9}, {"m", 1.0}};
-constexpr Suffix kStress[] = {{"GPa", 1e9}, {"MPa", 1e6}, {"kPa", 1e3}, {"Pa", 1.0}};
-constexpr Suffix kTime[] = {{"ms", 1e-3}, {"us", 1e-6}, {"ns", 1e-9}, {"s", 1.0}};
-constexpr Suffix kVelocity[] = {{"mm/s", 1e-3}, {"m/s", 1.0}, {"mm/min", 1e-3 / 60.0}};
-constexpr Suffix kDensity[] = {{"kg/m3", 1.0}, {"g/cm3", 1e3}};
-constexpr Suffix kForce[] = {{"MN", 1e6}, {"kN", 1e3}, {"N", 1.0}};
-constexpr Suffix kStiffness[] = {{"N/m", 1.0}, {"kN/m", 1e3}, {"MN/m", 1e6}};
-constexpr Suffix kAngle[] = {{"deg", 1.0}};
-
-std::pair<const Suffix*, size_t> table(Quantity q) {
-  switch (q) {
-    case Quantity::Length: return {kLength, std::size(kLength)};
-    case Quantity::Stress: return {kStress, std::size(kStress)};
-    case Quantity::Time: return {kTime, std::size(kTime)};
-    case Quantity::Velocity: return {kVelocity, std::size(kVelocity)};
-    case Quantity::Density: return {kDensity, std::size(kDensity)};
-    case Quantity::Force: return {kForce, std::size(kForce)};
-    case Quantity::Stiffness: return {kStiffness, std::size(kStiffness)};
-    case Quantity::Angle: return {kAngle, std::size(kAngle)};
-    default: return {nullptr, 0};
-  }
-}
+// Exact matches only, so the order within a kind is that of the "allowed:" list.
+constexpr Suffix kSuffixes[] = {
+#define UNIT(q, text, factor) {Quantity::q, text, factor},
+#include "core/units.def"
+#undef UNIT
+};
 }  // namespace
 
 const char* quantity_name(Quantity q) {
@@ -94,15 +77,19 @@ std::optional<double> parse_quantity(std::string_view tok, Quantity q, std::stri
     return std::nullopt;
   }
   std::string_view suf(p, num.data() + num.size() - p);
-  auto [tab, n] = table(q);
-  for (size_t i = 0; i < n; ++i)
-    if (suf == tab[i].text) return v * tab[i].factor;
+  bool has_units = false;
+  for (const Suffix& u : kSuffixes) {
+    if (u.q != q) continue;
+    if (suf == u.text) return v * u.factor;
+    has_units = true;
+  }
   if (why) {
-    if (n == 0) {
+    if (!has_units) {
       *why = "expected a plain number, found unit suffix '" + std::string(suf) + "'";
     } else {
       std::string list;
-      for (size_t i = 0; i < n; ++i) list += std::string(i ? ", " : "") + tab[i].text;
+      for (const Suffix& u : kSuffixes)
+        if (u.q == q) list += std::string(list.empty() ? "" : ", ") + u.text;
       *why = "unknown " + std::string(quantity_name(q)) + " unit '" + std::string(suf) + "' (allowed: " + list + ")";
     }
   }

@@ -32,7 +32,7 @@ import yaml
 
 from . import effects as fx
 from .paths import POTENTIALS, TEMPLATES
-from .units import si
+from .units import parse, si
 
 KINDS = ("ucs", "brazilian")
 
@@ -59,15 +59,16 @@ class StudyError(ValueError):
 
 
 def _length(d, key, default=None, where=""):
-    """A length from a map: KEY_mm (mm), KEY_m (m) or KEY (number with suffix, SI)."""
+    """A length from a map: KEY_mm (a number in mm), KEY_m (a number in m) or KEY (a length, SI or with a
+    length suffix)."""
     if d is None:
         return default
     if f"{key}_mm" in d:
-        return si(d[f"{key}_mm"], f"{where}{key}_mm") * 1e-3
+        return parse(d[f"{key}_mm"], "number", f"{where}{key}_mm") * 1e-3
     if f"{key}_m" in d:
-        return si(d[f"{key}_m"], f"{where}{key}_m")
+        return parse(d[f"{key}_m"], "number", f"{where}{key}_m")
     if key in d:
-        return si(d[key], f"{where}{key}")
+        return parse(d[key], "length", f"{where}{key}")
     return default
 
 
@@ -101,7 +102,7 @@ class LabTest:
         else:
             if not isinstance(fl, dict):
                 raise StudyError(f"{w}flaw must be none or a map with angle_deg, length_mm, width_mm")
-            self.flaw = {"angle": float(si(fl.get("angle_deg", fl.get("angle", 0)), w + "flaw angle")),
+            self.flaw = {"angle": parse(fl.get("angle_deg", fl.get("angle", 0)), "angle", w + "flaw angle"),
                          "length": _length(fl, "length", None, w), "width": _length(fl, "width", None, w),
                          "mode": str(fl.get("mode", "open"))}
             if self.flaw["length"] is None or self.flaw["width"] is None:
@@ -110,8 +111,9 @@ class LabTest:
         self.strain_rate = None
         for k in ("strain_rate_per_s", "strain_rate"):
             if k in ld:
-                self.strain_rate = si(ld[k], w + k)
-        self.platen_speed = si(ld["platen_speed_m_s"], w + "platen_speed_m_s") if "platen_speed_m_s" in ld else None
+                self.strain_rate = parse(ld[k], "number", w + k)
+        self.platen_speed = parse(ld["platen_speed_m_s"], "number", w + "platen_speed_m_s") \
+            if "platen_speed_m_s" in ld else None
         self.loading_text = ld.get("note") or ld.get("text")
         self.vars = {str(k): v for k, v in (d.get("vars") or {}).items()}  # extra -var for this test's runs
         self.note = d.get("note", "")
@@ -303,11 +305,13 @@ class Study:
             self.templates[kind] = self._path(t) if t else os.path.join(TEMPLATES, f"{kind}.in")
         self.fixed_vars = {str(k): v for k, v in (m.get("vars") or {}).items()}
         self.geometry_scale = float(m.get("geometry_scale", 1.0))
-        self.min_flaw_width = si(m["min_flaw_width"], "model.min_flaw_width") if "min_flaw_width" in m else None
+        self.min_flaw_width = parse(m["min_flaw_width"], "length", "model.min_flaw_width") \
+            if "min_flaw_width" in m else None
         lo = m.get("loading") or {}
-        self.reference_rate = si(lo["reference_strain_rate"], "model.loading.reference_strain_rate") \
-            if "reference_strain_rate" in lo else None
-        self.reference_speed = si(lo["platen_speed"], "model.loading.platen_speed") if "platen_speed" in lo else None
+        self.reference_rate = parse(lo["reference_strain_rate"], "number",
+                                    "model.loading.reference_strain_rate") if "reference_strain_rate" in lo else None
+        self.reference_speed = parse(lo["platen_speed"], "velocity", "model.loading.platen_speed") \
+            if "platen_speed" in lo else None
         self.seeds = [int(s) for s in (m.get("seeds") or [])]
         # free parameters
         fr = d.get("free") or {}
