@@ -84,6 +84,8 @@ install(DIRECTORY potentials DESTINATION ${CMAKE_INSTALL_DATADIR}/cleave)
 install(DIRECTORY tools/cleave_study tools/cleave_post DESTINATION ${CMAKE_INSTALL_DATADIR}/cleave/tools
   PATTERN __pycache__ EXCLUDE PATTERN "*.pyc" EXCLUDE)
 install(PROGRAMS tools/cleave_plot.py tools/ucs_sweep.py DESTINATION ${CMAKE_INSTALL_DATADIR}/cleave/tools)
+# The unit-suffix table that units.cpp compiles in; tools/cleave_study/units.py reads it from there.
+install(FILES src/core/units.def DESTINATION ${CMAKE_INSTALL_DATADIR}/cleave/src/core)
 
 if(CLEAVE_TESTS)
   enable_testing()
