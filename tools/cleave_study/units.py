@@ -1,7 +1,8 @@
 """Numbers with cleave's unit suffixes (``0.2mm``, ``35GPa``, ``0.1mm/s``) to SI floats, as the engine reads
-them. The suffix table is src/core/units.def, the one that src/core/units.cpp compiles in, read here as
-text: ``SUFFIXES`` maps each quantity (``length``, ``stress``, ``time``, ``velocity``, ``density``,
-``force``, ``stiffness``, ``angle``: the engine's quantity names) to its suffixes and their factors.
+them. The suffix table is src/core/units.def of the data directory (paths.py: the source tree, or
+share/cleave of an installed cleave), the file that src/core/units.cpp compiles in, read here as text:
+``SUFFIXES`` maps each quantity (``length``, ``stress``, ``time``, ``velocity``, ``density``, ``force``,
+``stiffness``, ``angle``: the engine's quantity names) to its suffixes and their factors.
 
 :func:`parse` checks the suffix against the quantity, like the engine's parse_quantity: ``parse("0.2MPa",
 "length")`` raises, and quantity ``"number"`` takes no suffix at all. :func:`si` is for a value whose
@@ -14,8 +15,9 @@ import math
 import os
 import re
 
-TABLE = os.path.normpath(os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "src", "core",
-                                      "units.def"))
+from .paths import DATA_DIR
+
+TABLE = os.path.join(DATA_DIR, "src", "core", "units.def")
 _UNIT = re.compile(r'^\s*UNIT\(\s*([A-Za-z]+)\s*,\s*"([^"]+)"\s*,\s*([^)]*)\)\s*$')
 _FACTOR = re.compile(r"^\s*([0-9.eE+-]+)((?:\s*[*/]\s*[0-9.eE+-]+)*)\s*$")
 _NUM = re.compile(r"^\s*([-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?)\s*([A-Za-z/0-9]*)\s*$")
