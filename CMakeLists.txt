@@ -42,10 +42,17 @@ endif()
 # vectoriser can use, with the same IEEE result. No contraction into FMA, so builds with and
 # without -march give the same bits.
 add_compile_options(-fno-math-errno -ffp-contract=off)
-# For this machine's vector units (not portable). -fno-trapping-math lets the compiler compute both
+# By default cleave is built for the vector units of the machine that builds it (-march=native; AVX2
+# or AVX-512 lanes in core/simd.hpp); -DCLEAVE_NATIVE=OFF gives the generic x86-64 (SSE2) binary, and the
+# sanitizer build is generic unless asked otherwise. -fno-trapping-math lets the compiler compute both
 # arms of a selection, which the vectorised 2D bond loop needs; no value changes, so the results are
-# the same bits as the portable build's (bench/RESULTS.md, "Session 3").
-option(CLEAVE_NATIVE "build for this CPU (-march=native -fno-trapping-math)" OFF)
+# the same bits as the generic build's (ctest native_bits).
+if(CLEAVE_SANITIZE)
+  set(CLEAVE_NATIVE_DEFAULT OFF)
+else()
+  set(CLEAVE_NATIVE_DEFAULT ON)
+endif()
+option(CLEAVE_NATIVE "build for this CPU (-march=native -fno-trapping-math)" ${CLEAVE_NATIVE_DEFAULT})
 if(CLEAVE_NATIVE)
   add_compile_options(-march=native -fno-trapping-math)
 endif()

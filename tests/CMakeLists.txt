@@ -57,3 +57,12 @@ endforeach()
 add_test(NAME install_compare COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/test_install.sh
   ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
 set_tests_properties(install_compare PROPERTIES TIMEOUT 600)
+
+# The native build (the default) against the generic x86-64 build of the same sources, which this test
+# configures and builds in portable/ (cleave only): the thread decks must give the same bits.
+if(CLEAVE_NATIVE)
+  add_test(NAME native_bits COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/native/test_native_bits.py
+    $<TARGET_FILE:cleave> ${PROJECT_BINARY_DIR}/portable -DCMAKE_CXX_COMPILER=${CMAKE_CXX_COMPILER}
+    -DCMAKE_CXX_COMPILER_LAUNCHER=${CMAKE_CXX_COMPILER_LAUNCHER} -DCLEAVE_OPENMP=${CLEAVE_OPENMP})
+  set_tests_properties(native_bits PROPERTIES LABELS slow TIMEOUT 1800)
+endif()

@@ -52,7 +52,9 @@ model:
   params: red_sandstone.yaml
   vars: {rmin: 0.0006, porosity: 0.21}
 YAML
-"$cleave" compare study.yaml -j 2 --quiet > compare.txt 2>&1 || { cat compare.txt; fail "cleave compare exited $?"; }
+rc=0
+"$cleave" compare study.yaml -j 2 --quiet > compare.txt 2>&1 || rc=$?
+[ $rc -eq 0 ] || { cat compare.txt; fail "cleave compare exited $rc"; }
 for f in report/report.yaml report/report.md; do
   [ -s "$f" ] || { cat compare.txt; fail "no $f"; }
 done
