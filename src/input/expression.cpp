@@ -88,7 +88,7 @@ double apply_binary(Op op, double x, double y) {
     case Op::Add: return x + y;
     case Op::Sub: return x - y;
     case Op::Mul: return x * y;
-    case Op::Div: return x / y;  // x/0 is +-inf (or nan for 0/0); callers check finiteness
+    case Op::Div: return x / y;
     case Op::Mod: return std::fmod(x, y);
     case Op::Pow: return std::pow(x, y);
     case Op::Lt: return truth(x < y);
@@ -136,6 +136,36 @@ double apply_function(Fn fn, const std::vector<double>& v) {
   return 0.0;
 }
 
+// The arithmetic checks. An operation on finite operands whose result is not finite is a fault:
+// these say what it was ("" when the result is finite, or when an operand already was not; the
+// root of the formula is checked as a whole).
+std::string number_text(double v) { return fmt::format("{:.6g}", v); }
+
+std::string binary_fault(Op op, double x, double y, double r) {
+  if (std::isfinite(r) || !std::isfinite(x) || !std::isfinite(y)) return {};
+  if (op == Op::Div && y == 0.0) return "division by zero";
+  if (op == Op::Mod && y == 0.0) return "modulo by zero";
+  if (op == Op::Pow && x == 0.0) return fmt::format("0 raised to a negative power ({})", number_text(y));
+  if (op == Op::Pow && std::isnan(r))
+    return fmt::format("negative base {} raised to a non-integer power ({})", number_text(x), number_text(y));
+  return std::isnan(r) ? "result is not a number (NaN)" : "overflow (the result is too large for a double)";
+}
+
+std::string function_fault(Fn fn, const std::vector<double>& v, double r) {
+  if (std::isfinite(r)) return {};
+  for (double x : v)
+    if (!std::isfinite(x)) return {};
+  switch (fn) {
+    case Fn::Sqrt: return fmt::format("square root of a negative number ({})", number_text(v[0]));
+    case Fn::Ln: return fmt::format("ln of a number <= 0 ({})", number_text(v[0]));
+    case Fn::Log: return fmt::format("log of a number <= 0 ({})", number_text(v[0]));
+    case Fn::Asin: return fmt::format("asin of a number outside [-1, 1] ({})", number_text(v[0]));
+    case Fn::Acos: return fmt::format("acos of a number outside [-1, 1] ({})", number_text(v[0]));
+    default: break;
+  }
+  return std::isnan(r) ? "result is not a number (NaN)" : "overflow (the result is too large for a double)";
+}
+
 constexpr int kMaxNesting = 200;  // parentheses/unary depth; keeps the recursive parser off the stack limit
 // Depth of the compiled tree (a chain `a+b+c+...` of N operators is N deep): evaluation recurses once
 // per level, so a very long chain would overflow the stack. Real formulas are a few levels deep.
@@ -158,6 +188,7 @@ struct Expression::Node {
   int index = 0;          // c_ID[i] / f_ID[i]; 0 when there is no [i]
   int pos = 0;            // where the node starts in the expression text, for error carets
   int len = 1;
+  int from = 0, to = 0;   // the text of the whole subtree (operands and parentheses included)
   int depth = 1;          // height of the subtree (1 for a leaf)
 };
 
@@ -258,6 +289,16 @@ class ExpressionParser {
     if (n.b >= 0) d = std::max(d, nodes_[n.b].depth);
     for (int k : n.args) d = std::max(d, nodes_[k].depth);
     n.depth = d + 1;
+    n.from = n.pos;
+    n.to = n.pos + n.len;
+    auto span = [&](int k) {
+      if (k < 0) return;
+      n.from = std::min(n.from, nodes_[k].from);
+      n.to = std::max(n.to, nodes_[k].to);
+    };
+    span(n.a);
+    span(n.b);
+    for (int k : n.args) span(k);
     if (n.depth > kMaxTreeDepth)
       fail(static_cast<size_t>(n.pos), static_cast<size_t>(std::max(n.len, 1)),
            fmt::format("the expression is too long: more than {} operators in one chain (split it into "
@@ -266,7 +307,8 @@ class ExpressionParser {
     return static_cast<int>(nodes_.size()) - 1;
   }
 
-  // Constant folding: an operator whose operands are all numbers becomes a number.
+  // Constant folding: an operator whose operands are all numbers becomes a number, unless the result
+  // is not finite: that fault is left to eval(), whose callers add their context to the error.
   int fold(int i) {
     Node& n = nodes_[i];
     auto num = [&](int k) { return k >= 0 && nodes_[k].op == Op::Num; };
@@ -280,9 +322,13 @@ class ExpressionParser {
         if (!num(k)) return i;
         v.push_back(nodes_[k].value);
       }
-      n.value = apply_function(n.fn, v);
+      double r = apply_function(n.fn, v);
+      if (!std::isfinite(r)) return i;
+      n.value = r;
     } else if (n.op >= Op::Add && n.op <= Op::Xor && num(n.a) && num(n.b)) {
-      n.value = apply_binary(n.op, nodes_[n.a].value, nodes_[n.b].value);
+      double r = apply_binary(n.op, nodes_[n.a].value, nodes_[n.b].value);
+      if (!std::isfinite(r)) return i;
+      n.value = r;
     } else {
       return i;
     }
@@ -413,6 +459,8 @@ class ExpressionParser {
       if (!eat(")"))
         fail(p_, token_len(), fmt::format("expected ')' to close the '(' at position {} but found {}", start + 1,
                                           found()));
+      nodes_[e].from = static_cast<int>(start);
+      nodes_[e].to = static_cast<int>(p_);
       return e;
     }
     if (is_ident_start(c)) return parse_name();
@@ -584,10 +632,19 @@ void Expression::fail(const Node& n, const std::string& msg) const {
   throw ExpressionError(loc_, msg, col, n.len, n.pos, n.len);
 }
 
+void Expression::fail_arithmetic(const Node& n, const std::string& what) const {
+  int col = base_col_ >= 0 ? base_col_ + n.from : -1;
+  std::string_view sub = std::string_view(text_).substr(n.from, n.to - n.from);
+  throw ArithmeticError(loc_, fmt::format("{} in '{}'", what, shown(sub)), col, n.to - n.from, n.from,
+                        n.to - n.from);
+}
+
 double Expression::eval(Variables& vars) const {
   if (!nodes_) return 0.0;
   try {
-    return run(root_, vars);
+    double r = run(root_, vars);
+    if (!std::isfinite(r)) fail_arithmetic((*nodes_)[root_], fmt::format("the value is {}", number_text(r)));
+    return r;
   } catch (InputError& e) {
     if (loc_.line > 0) e.set_loc_if_missing(loc_);
     throw;
@@ -643,16 +700,22 @@ double Expression::run(int i, Variables& vars) const {
     case Op::Neg: return -run(n.a, vars);
     case Op::Not: return truth(run(n.a, vars) == 0.0);
     case Op::Func: {
+      // ternary evaluates only the branch it takes: the other may be undefined there (a guarded ratio).
+      if (n.fn == Fn::Ternary) return run(n.args[run(n.args[0], vars) != 0.0 ? 1 : 2], vars);
       std::vector<double> v;
       v.reserve(n.args.size());
       for (int k : n.args) v.push_back(run(k, vars));
-      return apply_function(n.fn, v);
+      double r = apply_function(n.fn, v);
+      if (std::string why = function_fault(n.fn, v, r); !why.empty()) fail_arithmetic(n, why);
+      return r;
     }
     default: {
       // Both sides always evaluated (LAMMPS has no short-circuit), so errors do not depend on values.
       double x = run(n.a, vars);
       double y = run(n.b, vars);
-      return apply_binary(n.op, x, y);
+      double r = apply_binary(n.op, x, y);
+      if (std::string why = binary_fault(n.op, x, y, r); !why.empty()) fail_arithmetic(n, why);
+      return r;
     }
   }
 }

@@ -11,7 +11,10 @@
 // evaluation time), v_name, c_ID, c_ID[i], f_ID, f_ID[i], math functions sqrt exp ln log abs sin
 // cos tan asin acos atan atan2 min max floor ceil round ternary, group functions count(g),
 // xcm(g,x|y|z), bound(g,xmin|xmax|ymin|ymax|zmin|zmax).
-// Division by zero gives inf (callers check for finite values); && and || evaluate both sides.
+// && and || evaluate both sides; ternary(c,a,b) evaluates only the branch it takes.
+// A value that is not a finite number is an error (ArithmeticError) naming the operation: division
+// or modulo by zero, sqrt of a negative, ln/log of a number <= 0, asin/acos outside [-1, 1], 0^negative,
+// a negative base to a non-integer power, overflow, or a formula whose value is NaN or inf otherwise.
 //
 // Usage:
 //   Expression e = Expression::parse("v_load/(2*PI)", &cmd.loc, cmd.args[3].col);  // throws on syntax
@@ -43,6 +46,20 @@ class ExpressionError : public InputError {
   int plen_;
 };
 
+// A formula whose value is not a finite number. The evaluator names the operation ("division by
+// zero in 'v_a/v_b'"); Variables::number names the innermost variable whose formula failed
+// (variable()), and Variables::number_at_step the step of the run.
+class ArithmeticError : public ExpressionError {
+ public:
+  ArithmeticError(const SourceLoc& loc, const std::string& msg, int col, int len, int pos, int plen,
+                  std::string variable = {})
+      : ExpressionError(loc, msg, col, len, pos, plen), variable_(std::move(variable)) {}
+  const std::string& variable() const { return variable_; }
+
+ private:
+  std::string variable_;
+};
+
 class Expression {
  public:
   Expression() = default;  // evaluates to 0; use parse() for a real one
@@ -53,7 +70,8 @@ class Expression {
   static Expression parse(std::string_view text, const SourceLoc* loc = nullptr, int base_col = -1);
 
   // Evaluate with the current variables; thermo keywords, fixes, computes and groups come from
-  // vars.host(). Unknown names throw ExpressionError (with the parse-time location).
+  // vars.host(). Unknown names throw ExpressionError (with the parse-time location), a value that is
+  // not a finite number ArithmeticError.
   double eval(Variables& vars) const;
 
   const std::string& text() const { return text_; }
@@ -66,6 +84,7 @@ class Expression {
   friend class ExpressionParser;
   double run(int i, Variables& vars) const;
   [[noreturn]] void fail(const Node& n, const std::string& msg) const;
+  [[noreturn]] void fail_arithmetic(const Node& n, const std::string& what) const;
   std::string text_;
   std::shared_ptr<const std::vector<Node>> nodes_;  // shared: copies of an Expression are cheap
   int root_ = -1;

@@ -231,11 +231,23 @@ double Variables::number(std::string_view name) {
   } pop{this};
   try {
     return expr->eval(*this);
+  } catch (const ArithmeticError& e) {
+    if (!e.variable().empty()) throw;  // named by the variable whose own formula failed
+    throw ArithmeticError(e.loc(), fmt::format("variable {}: {}", name, e.what()), e.col(), e.len(), e.pos(),
+                          e.plen(), std::string(name));
   } catch (const ExpressionError& e) {
     // The formula is not on the line that used the variable, so say whose formula it is (once).
     std::string msg = e.what();
     if (msg.find(" (in variable '") != std::string::npos) throw;
     throw ExpressionError(e.loc(), fmt::format("{} (in variable '{}')", msg, name), e.col(), e.len(), e.pos(), e.plen());
+  }
+}
+
+double Variables::number_at_step(std::string_view name, int64_t step) {
+  try {
+    return number(name);
+  } catch (const ArithmeticError& e) {
+    throw RuntimeError(fmt::format("run: step {}: {}", step, e.what()));
   }
 }
 

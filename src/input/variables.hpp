@@ -1,5 +1,6 @@
 // Deck variables (LAMMPS styles equal, index, loop, string) and the expression evaluator.
 #pragma once
+#include <cstdint>
 #include <map>
 #include <memory>
 #include <optional>
@@ -38,8 +39,12 @@ class Variables {
   const Variable* find(std::string_view name) const;  // nullptr if undefined
   // Current text value: equal-style variables are evaluated now and formatted with %.15g.
   std::optional<std::string> text(std::string_view name);
-  // Numeric value: equal-style evaluated, others parsed (throws InputError if not a number).
+  // Numeric value: equal-style evaluated, others parsed (throws InputError if not a number; an
+  // ArithmeticError naming the variable if its formula has no finite value).
   double number(std::string_view name);
+  // number() while a run evaluates the variable (thermo v_ columns, fix halt, fix peak): a formula
+  // with no finite value stops the run with a RuntimeError "run: step N: variable NAME: ...".
+  double number_at_step(std::string_view name, int64_t step);
   // `next NAME...`: advance; returns true when exhausted (the variable is then deleted, LAMMPS rule).
   bool next(const std::string& name);
   void erase(const std::string& name) { vars_.erase(name); }

@@ -89,7 +89,7 @@ std::optional<double> Thermo::keyword(Simulation& sim, std::string_view k) {
 double Thermo::value(Simulation& sim, const std::string& col) {
   if (col.rfind("v_", 0) == 0) {
     if (!sim.input) throw InputError("variables are not available");
-    return sim.input->variables().number(col.substr(2));
+    return sim.input->variables().number_at_step(col.substr(2), sim.step);
   }
   auto ref = [&](bool fix) -> double {
     std::string body = col.substr(2);

@@ -105,7 +105,7 @@ class FixHalt : public Fix {
   double attribute(Simulation& sim) const {
     const char c = attr_[0];
     if (attr_.size() > 2 && attr_[1] == '_') {
-      if (c == 'v') return sim.input->variables().number(ref_);
+      if (c == 'v') return sim.input->variables().number_at_step(ref_, sim.step);
       if (c == 'f' || c == 'c') {
         auto v = c == 'f' ? sim.fix_value(ref_, index_) : sim.compute_value(ref_, index_);
         if (!v) throw RuntimeError(fmt::format("fix halt {}: unknown {} '{}'", id, c == 'f' ? "fix" : "compute", ref_));

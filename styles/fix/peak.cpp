@@ -46,7 +46,7 @@ class FixPeak : public Fix {
 
  private:
   void sample(Simulation& sim) {
-    double v = name_.rfind("v_", 0) == 0 ? sim.input->variables().number(name_.substr(2)) : *sim.thermo_keyword(name_);
+    double v = name_.rfind("v_", 0) == 0 ? sim.input->variables().number_at_step(name_.substr(2), sim.step) : *sim.thermo_keyword(name_);
     if (!std::isfinite(v)) return;
     current_ = v;
     if (v > peak_) { peak_ = v; peak_step_ = sim.step; }

@@ -60,10 +60,10 @@ TEST_F(InputDeck, IndexLoopStringEqualInternalDelete) {
 }
 
 TEST_F(InputDeck, EqualTextUsesPercent15g) {
-  in.run_string("variable third equal 1/3\nvariable big equal 2^60\nvariable inf equal 1/0");
+  in.run_string("variable third equal 1/3\nvariable big equal 2^60\nvariable huge equal 1e300*1e8");
   EXPECT_EQ(text("third"), "0.333333333333333");
   EXPECT_EQ(text("big"), "1.15292150460685e+18");
-  EXPECT_EQ(text("inf"), "inf");
+  EXPECT_EQ(text("huge"), "1e+308");
 }
 
 TEST_F(InputDeck, ErrorInAVariableFormulaNamesTheVariable) {

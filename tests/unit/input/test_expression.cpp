@@ -137,12 +137,6 @@ TEST_F(InputExpression, Functions) {
   EXPECT_EQ(ev("yes+on+true+no+off+false"), 3.0);
 }
 
-TEST_F(InputExpression, DivisionByZeroIsInf) {
-  EXPECT_TRUE(std::isinf(ev("1/0")));
-  EXPECT_GT(ev("1/0"), 0.0);
-  EXPECT_TRUE(std::isnan(ev("0/0")));
-}
-
 TEST_F(InputExpression, HostReferences) {
   EXPECT_EQ(ev("step"), 100.0);
   EXPECT_EQ(ev("step*time"), 50.0);
