@@ -36,21 +36,25 @@ test: setup
 	$(MAKE) test-release
 	$(MAKE) test-sanitize
 
+# Each suite prints how many tests ran and how many were skipped (tests/ctest_summary.sh); a test that
+# cannot run fails, so on a machine set up by tools/setup.sh the skip count is 0.
 test-release:
-	cd build && ctest --output-on-failure -j $(JOBS) -LE study
+	bash tests/ctest_summary.sh release build -LE study
 
-# The comparison workflow's tests (issue 5) with all eight hidden-effect scenarios; long (about 20 minutes on
+# The comparison workflow's tests with all eight hidden-effect scenarios; long (about 20 minutes on
 # 2 cores). `make test` runs their fast subset (ctest deck_test_study_fast).
 test-study: build
 	cd build && ctest --output-on-failure -L study
 
-# The sanitizer build skips tests labelled `slow` (whole-specimen deck runs); every unit,
-# physics and bad-deck test runs under ASan + UBSan, and any report fails the suite.
+# The sanitizer suite: every unit, physics, bad-deck and fuzz-replay test, and the paths every user takes
+# (tests/sanitize: each example deck and study template cut short, a restart continued, `cleave compare`
+# on a tiny study, `cleave -h`), under ASan + UBSan with leak detection, threads on; any report fails it.
+# Label `slow` keeps out only the whole-specimen deck runs, which the Release suite runs.
 test-sanitize:
-	cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCLEAVE_SANITIZE=ON -DCLEAVE_OPENMP=OFF $(CMAKE_FLAGS)
+	cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCLEAVE_SANITIZE=ON -DCLEAVE_NATIVE=OFF $(CMAKE_FLAGS)
 	cmake --build build-asan -j $(JOBS)
-	cd build-asan && ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
-	  ctest --output-on-failure -j $(JOBS) -LE slow
+	ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
+	  bash tests/ctest_summary.sh sanitizer build-asan -LE slow
 
 demo: setup-demo
 	$(call configure,$(or $(CACHED_TESTS),OFF))

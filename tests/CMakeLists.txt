@@ -42,7 +42,7 @@ set_tests_properties(deck_test_study_fast PROPERTIES TIMEOUT 1200 LABELS slow
 # Fuzz corpus replay: the libFuzzer harnesses of tests/fuzz built as plain programs (-DCLEAVE_FUZZ_REPLAY
 # with a small main) that run every input of their committed corpus once. A crash, a sanitizer report
 # (in the ASan build) or an unexpected exception fails the test. `ctest -L fuzz` runs only these.
-foreach(h deck expression manifest)
+foreach(h deck expression manifest params)
   add_executable(fuzz_replay_${h} ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/fuzz_${h}.cpp
                                   ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/replay_main.cpp)
   target_compile_definitions(fuzz_replay_${h} PRIVATE CLEAVE_FUZZ_REPLAY)
@@ -66,3 +66,6 @@ if(CLEAVE_NATIVE)
     -DCMAKE_CXX_COMPILER_LAUNCHER=${CMAKE_CXX_COMPILER_LAUNCHER} -DCLEAVE_OPENMP=${CLEAVE_OPENMP})
   set_tests_properties(native_bits PROPERTIES LABELS slow TIMEOUT 1800)
 endif()
+
+# The paths every user takes, run short: under the sanitizers in build-asan (tests/sanitize).
+add_subdirectory(sanitize)

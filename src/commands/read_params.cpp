@@ -3,6 +3,7 @@
 // variable, so a value given on the command line (-var NAME VALUE) or defined earlier in the deck wins
 // — which is how calibration runs override single parameters without editing the file.
 #include <filesystem>
+#include <set>
 
 #include <fmt/format.h>
 #include <yaml-cpp/yaml.h>
@@ -14,26 +15,33 @@
 namespace cleave {
 namespace {
 
-void define_leaves(Simulation& sim, const Command& c, const YAML::Node& node, const std::string& prefix, int& defined,
-                   int& kept) {
+// `seen` holds every name this file defines (nested names included), so that a key given twice — which
+// yaml-cpp accepts, keeping one of the two — is an error rather than a silent choice.
+void define_leaves(Simulation& sim, const Command& c, const YAML::Node& node, const std::string& prefix,
+                   std::set<std::string>& seen, int& defined, int& kept) {
   for (const auto& kv : node) {
     // yaml-cpp's iterator yields a temporary pair of nodes: copy them (a Node is a handle), never bind
     // a reference into the temporary.
     const YAML::Node key_node = kv.first;
     const YAML::Node v = kv.second;
-    std::string key = key_node.as<std::string>();
+    if (!key_node.IsScalar())
+      c.fail_at(0, fmt::format("parameter names must be words; {} has a {} as a key", prefix.empty() ? "`params:`" :
+                               "'" + prefix + "'", key_node.IsSequence() ? "list" : "map"));
+    std::string key = key_node.Scalar();
     std::string name = prefix.empty() ? key : prefix + "_" + key;
+    if (!seen.insert(name).second) c.fail_at(0, fmt::format("parameter '{}' is given twice", name));
     if (v.IsMap()) {
-      define_leaves(sim, c, v, name, defined, kept);
+      define_leaves(sim, c, v, name, seen, defined, kept);
       continue;
     }
-    if (!v.IsScalar()) c.fail(fmt::format("parameter '{}' must be a number or a word, not a list", name));
+    if (v.IsNull() || !v.IsDefined()) c.fail_at(0, fmt::format("parameter '{}' has no value", name));
+    if (!v.IsScalar()) c.fail_at(0, fmt::format("parameter '{}' must be a number or a word, not a list", name));
     auto& vars = sim.input->variables();
     if (vars.exists(name)) {
       ++kept;
       continue;
     }
-    Command def{"variable", {Token{name}, Token{"index"}, Token{v.as<std::string>()}}, c.loc};
+    Command def{"variable", {Token{name}, Token{"index"}, Token{v.Scalar()}}, c.loc};
     vars.define(def);
     ++defined;
   }
@@ -60,7 +68,8 @@ void cmd_read_params(Simulation& sim, const Command& c) {
   if (!root.IsMap() || !root["params"] || !root["params"].IsMap())
     c.fail_at(0, fmt::format("'{}' has no `params:` map", file));
   int defined = 0, kept = 0;
-  define_leaves(sim, c, root["params"], "", defined, kept);
+  std::set<std::string> seen;
+  define_leaves(sim, c, root["params"], "", seen, defined, kept);
   sim.message(fmt::format("read_params {}: {} parameters defined, {} already set (kept)", file, defined, kept));
 }
 

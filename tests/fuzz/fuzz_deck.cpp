@@ -36,12 +36,6 @@ class FuzzSimulation : public cleave::Simulation {
       if (n && *n > kMaxRunSteps) throw cleave::InputError(c.loc, "fuzz harness: run of more than 1000 steps");
     }
     if (c.name == "create_particles") limit_packing(c);
-    // Known, reported and not yet fixed (tests/fuzz/README.md): skipped so that the fuzzer
-    // looks for new bugs. CLEAVE_FUZZ_ALL=1 runs these commands too (to check a fix).
-    if (!std::getenv("CLEAVE_FUZZ_ALL")) {
-      if (c.name == "read_params")
-        throw cleave::InputError(c.loc, "fuzz harness: read_params skipped (known bug: dangling yaml-cpp node)");
-    }
     cleave::Simulation::execute(c);
     if (particles.size() > kMaxParticles) throw cleave::InputError(c.loc, "fuzz harness: too many particles");
   }

@@ -88,7 +88,7 @@ TEST(Data, TwoDimensionsUseDisksOfTheThickness) {
 }
 
 TEST(Data, HybridStyleAndBonds) {
-  if (!cleave::Registry<cleave::BondStyle>::has("parallel")) GTEST_SKIP() << "bond_style parallel not registered yet";
+  ASSERT_TRUE(cleave::Registry<cleave::BondStyle>::has("parallel")) << "bond_style parallel not registered";
   Scratch s;
   const std::string bond = "bond_style parallel emod 10GPa kratio 2 tensile 5MPa 0 shear 5MPa 0\n";
   Engine a;

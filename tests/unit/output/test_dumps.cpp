@@ -114,7 +114,7 @@ TEST(DumpCustom, UnknownColumnIsAnErrorAtTheToken) {
 }
 
 TEST(DumpLocal, ContactsForcesFromTheLinearLawAndTheShearHistory) {
-  if (!cleave::Registry<cleave::ContactStyle>::has("linear")) GTEST_SKIP() << "contact_style linear not registered yet";
+  ASSERT_TRUE(cleave::Registry<cleave::ContactStyle>::has("linear")) << "contact_style linear not registered";
   Scratch s;
   Engine e;
   e.run(at_dir(

@@ -109,7 +109,7 @@ void expect_same(const std::map<long long, std::string>& ref, const std::map<lon
 
 void continuation(const Case& c, bool single_reference) {
   std::string missing;
-  if (!engine_ready(missing)) GTEST_SKIP() << "styles not registered yet:" << missing;
+  ASSERT_TRUE(engine_ready(missing)) << "styles not registered:" << missing;
   Scratch s;
   const std::string head = specimen(c) + styles(c) + "create_bonds all gap 0.05mm\ntimestep 1e-7\n";
   // Reference: `run N` then `run N` in one simulation (or one `run 2N`).
@@ -327,7 +327,7 @@ TEST(RestartFile, FixDeclaredAgainGetsItsState) {
 }
 
 TEST(RestartFile, BondStyleDeclaredAgainMustKeepTheSameState) {
-  if (!Registry<BondStyle>::has("parallel")) GTEST_SKIP() << "bond_style parallel not registered yet";
+  ASSERT_TRUE(Registry<BondStyle>::has("parallel")) << "bond_style parallel not registered";
   Scratch s;
   {
     Simulation a;
@@ -444,7 +444,7 @@ TEST(RestartFile, CommandsAndLatestFile) {
 
 TEST(RestartFile, PeriodicRestartsFromTheRunLoop) {
   std::string missing;
-  if (!engine_ready(missing)) GTEST_SKIP() << "styles not registered yet:" << missing;
+  ASSERT_TRUE(engine_ready(missing)) << "styles not registered:" << missing;
   Scratch s;
   Case c{2, false};
   run_deck(at_dir(specimen(c) + styles(c) + "timestep 1e-7\nrestart 40 @auto.*\nrun 100\n", s));

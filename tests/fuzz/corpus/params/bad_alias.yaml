@@ -1,0 +1,4 @@
+params:
+  density: &d 2400
+  rmin: *d
+  bad: *nope

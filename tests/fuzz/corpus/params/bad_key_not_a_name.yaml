@@ -1,0 +1,2 @@
+params:
+  "bad name": 1

@@ -1,0 +1,4 @@
+params:
+  pb:
+    emod: 35GPa
+  pb_emod: 30GPa

@@ -1,0 +1,2 @@
+params:
+	pb_emod: 35GPa

@@ -1,0 +1,3 @@
+params:
+  pb_emod: [35GPa, 2
+  gap: 1
