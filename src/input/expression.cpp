@@ -104,6 +104,9 @@ double apply_binary(Op op, double x, double y) {
   }
 }
 
+// ternary(c,a,b): the argument it takes (a is argument 1, b argument 2).
+int ternary_branch(double c) { return c != 0.0 ? 1 : 2; }
+
 double apply_function(Fn fn, const std::vector<double>& v) {
   switch (fn) {
     case Fn::Sqrt: return std::sqrt(v[0]);
@@ -131,7 +134,7 @@ double apply_function(Fn fn, const std::vector<double>& v) {
     case Fn::Floor: return std::floor(v[0]);
     case Fn::Ceil: return std::ceil(v[0]);
     case Fn::Round: return std::round(v[0]);
-    case Fn::Ternary: return v[0] != 0.0 ? v[1] : v[2];
+    case Fn::Ternary: return v[ternary_branch(v[0])];
   }
   return 0.0;
 }
@@ -701,7 +704,7 @@ double Expression::run(int i, Variables& vars) const {
     case Op::Not: return truth(run(n.a, vars) == 0.0);
     case Op::Func: {
       // ternary evaluates only the branch it takes: the other may be undefined there (a guarded ratio).
-      if (n.fn == Fn::Ternary) return run(n.args[run(n.args[0], vars) != 0.0 ? 1 : 2], vars);
+      if (n.fn == Fn::Ternary) return run(n.args[ternary_branch(run(n.args[0], vars))], vars);
       std::vector<double> v;
       v.reserve(n.args.size());
       for (int k : n.args) v.push_back(run(k, vars));
