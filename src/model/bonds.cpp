@@ -47,6 +47,7 @@ void BondStore::scatter_forces(Particles& p, int dim, size_t lo, size_t hi) {
   double* xb = cross_.buf.data();
   double *FX = p.fx.data(), *FY = p.fy.data(), *FZ = p.fz.data();
   double *TX = p.tx.data(), *TY = p.ty.data(), *TZ = p.tz.data();
+  const par::Forces3 F3{FX, FY, FZ, TX, TY, TZ, xb};
   // The particle of the other chunk (the higher index) gets its terms in its cross slot.
   if (dim == 2) {
     for (size_t k = lo; k < hi; ++k) {
@@ -57,17 +58,9 @@ void BondStore::scatter_forces(Particles& p, int dim, size_t lo, size_t hi) {
     for (size_t k = lo; k < hi; ++k) {
       const double* f = fb + k * 9;
       const int a = A[k], b = Bv[k], xs = xslot[k];
-      double* t = xs < 0 ? nullptr : xb + static_cast<size_t>(xs) * 6;
-      if (t && a > b) {
-        t[0] = -f[0]; t[1] = -f[1]; t[2] = -f[2]; t[3] = f[3]; t[4] = f[4]; t[5] = f[5];
-      } else {
-        FX[a] -= f[0]; FY[a] -= f[1]; FZ[a] -= f[2]; TX[a] += f[3]; TY[a] += f[4]; TZ[a] += f[5];
-      }
-      if (t && a < b) {
-        t[0] = f[0]; t[1] = f[1]; t[2] = f[2]; t[3] = f[6]; t[4] = f[7]; t[5] = f[8];
-      } else {
-        FX[b] += f[0]; FY[b] += f[1]; FZ[b] += f[2]; TX[b] += f[6]; TY[b] += f[7]; TZ[b] += f[8];
-      }
+      const bool a_cross = xs >= 0 && a > b;
+      par::deliver_3d(F3, a, a_cross ? xs : -1, -f[0], -f[1], -f[2], f[3], f[4], f[5]);
+      par::deliver_3d(F3, b, a_cross ? -1 : xs, f[0], f[1], f[2], f[6], f[7], f[8]);
     }
   }
 }

@@ -8,6 +8,7 @@
 
 #include "core/chunks.hpp"
 #include "core/registry.hpp"
+#include "core/scatter.hpp"
 
 namespace cleave {
 
@@ -70,20 +71,10 @@ private:
   // f = [Fx, Fy on b; Tz on a; Tz on b]: for a kernel that scatters as it goes, in bond order.
   static void scatter_2d(double* FX, double* FY, double* TZ, double* xbuf, int a, int b, int xs, double f0,
                          double f1, double f2, double f3) {
-    if (xs < 0) {
-      FX[a] -= f0; FY[a] -= f1; TZ[a] += f2;
-      FX[b] += f0; FY[b] += f1; TZ[b] += f3;
-    } else {
-      // The particle of the other chunk (the higher index) gets its terms in its cross slot.
-      double* t = xbuf + static_cast<size_t>(xs) * 3;
-      if (a > b) {
-        t[0] = -f0; t[1] = -f1; t[2] = f2;
-        FX[b] += f0; FY[b] += f1; TZ[b] += f3;
-      } else {
-        FX[a] -= f0; FY[a] -= f1; TZ[a] += f2;
-        t[0] = f0; t[1] = f1; t[2] = f3;
-      }
-    }
+    // The particle of the other chunk (the higher index) gets its terms in the cross slot.
+    const bool a_cross = xs >= 0 && a > b;
+    par::deliver_2d(FX, FY, TZ, xbuf, a, a_cross ? xs : -1, -f0, -f1, f2);
+    par::deliver_2d(FX, FY, TZ, xbuf, b, a_cross ? -1 : xs, f0, f1, f3);
   }
   const int* cross_slots() const { return cross_.slot.data(); }
   double* cross_buf() { return cross_.buf.data(); }

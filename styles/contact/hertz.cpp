@@ -13,24 +13,16 @@
 // reference overlap of 1 % of R* (R* = r for a wall), i.e. kn = 0.2 E* R*, ks = kn 2 (1 - NU)/(2 - NU).
 #include <cmath>
 
+#include "contact/hertz_kernel.hpp"
 #include "contact/pair_loop.hpp"
 #include "core/simulation.hpp"
 
 namespace cleave {
 namespace {
 
-constexpr double kRefOverlap = 0.01;  // reference overlap / R* for linearised stiffnesses
+using contact::HertzKernel;
 
-struct HertzKernel {
-  double estar, gstar, mu;
-  double mu_r = 0.0;  // no rolling resistance in this style
-  inline contact::NormalLaw operator()(double ri, double rj, double, double, double delta, double) const {
-    const double rstar = ri * rj / (ri + rj);
-    const double a = std::sqrt(rstar * delta);
-    const double fn = 4.0 / 3.0 * estar * a * delta;
-    return {fn, 8.0 * gstar * a, 0.0, 0.4 * fn * delta};
-  }
-};
+constexpr double kRefOverlap = 0.01;  // reference overlap / R* for linearised stiffnesses
 
 class ContactHertz : public ContactStyle {
  public:

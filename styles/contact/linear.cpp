@@ -12,60 +12,14 @@
 // c = 2 BETA sqrt(m* kn) with m* = mi mj / (mi + mj); the coefficient of restitution is then
 // exp(-pi BETA / sqrt(1 - BETA^2)); its work goes to the damping energy.
 // Walls (fix wall_move without kn/ks/friction) use the same law with L = r, A from r, m* = m.
-#include <algorithm>
-#include <cmath>
-#include <numbers>
-
+#include "contact/linear_kernel.hpp"
 #include "contact/pair_loop.hpp"
 #include "core/simulation.hpp"
 
 namespace cleave {
 namespace {
 
-struct LinearKernel {
-  bool emod_form;
-  double kn, ks, emod, kratio, mu, beta;
-  bool d2;
-  double thickness;
-  double mu_r = 0.0;  // rolling-resistance coefficient (0: off)
-  double inv_kratio = 0.0;  // 1 / kratio (set with kratio)
-
-  // PFC's contact area for the emod form: 2 r t in 2D, pi r^2 in 3D.
-  inline double area(double r) const { return d2 ? 2.0 * r * thickness : std::numbers::pi * r * r; }
-  inline double kn_of(double ri, double rj) const {
-    if (!emod_form) return kn;
-    const double r = rj > 0 ? std::min(ri, rj) : ri;
-    const double L = rj > 0 ? ri + rj : ri;
-    return area(r) * emod / L;
-  }
-  inline double ks_of(double knv) const { return emod_form ? knv * inv_kratio : ks; }
-
-  inline contact::NormalLaw operator()(double ri, double rj, double mi, double mj, double delta,
-                                       double inv_rsum) const {
-    // kn_of with the loop's 1 / (ri + rj): no division per contact.
-    const double r = std::min(ri, rj);
-    const double k = emod_form ? area(r) * emod * inv_rsum : kn;
-    double cn = 0.0;
-    if (beta > 0.0) {
-      const double meff = mi * mj / (mi + mj);
-      cn = 2.0 * beta * std::sqrt(meff * k);
-    }
-    return {k * delta, ks_of(k), cn, 0.5 * k * delta * delta};
-  }
-  // The same law for W pairs (contact/pair_loop.hpp; without the dashpot).
-  template <int W>
-  inline contact::NormalLawLanes<W> lanes(simd::Vd<W> ri, simd::Vd<W> rj, simd::Vd<W> delta,
-                                          simd::Vd<W> inv_rsum) const {
-    using V = simd::Vd<W>;
-    V k = simd::broadcast<W>(kn);
-    if (emod_form) {
-      const V r = simd::sel<W>(rj < ri, rj, ri);  // std::min(ri, rj)
-      const V a = d2 ? 2.0 * r * thickness : std::numbers::pi * r * r;
-      k = a * emod * inv_rsum;
-    }
-    return {k * delta, emod_form ? k * inv_kratio : simd::broadcast<W>(ks), 0.5 * k * delta * delta};
-  }
-};
+using contact::LinearKernel;
 
 class ContactLinear : public ContactStyle {
  public:
