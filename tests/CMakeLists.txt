@@ -18,11 +18,16 @@ add_test(NAME bad_decks COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/run
 set_tests_properties(bad_decks PROPERTIES TIMEOUT 600)
 
 # Deck tests of the examples at small size, and the tools (python) tests.
+# They are pytest modules (options and fixtures: decks/conftest.py), with the tools' packages on PYTHONPATH;
+# no bytecode and no pytest cache are written into the source tree.
 file(GLOB CLEAVE_DECK_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/decks/test_*.py)
+set(CLEAVE_PYTEST_ENV "PYTHONPATH=${PROJECT_SOURCE_DIR}/tools" "PYTHONDONTWRITEBYTECODE=1"
+  "PYTEST_ADDOPTS=-p no:cacheprovider")
 foreach(t ${CLEAVE_DECK_TESTS})
   get_filename_component(n ${t} NAME_WE)
-  add_test(NAME deck_${n} COMMAND /usr/bin/python3 ${t} $<TARGET_FILE:cleave>)
-  set_tests_properties(deck_${n} PROPERTIES TIMEOUT 1500 WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  add_test(NAME deck_${n} COMMAND /usr/bin/python3 -m pytest -q -rs ${t} --cleave $<TARGET_FILE:cleave>)
+  set_tests_properties(deck_${n} PROPERTIES TIMEOUT 1500 WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}
+    ENVIRONMENT "${CLEAVE_PYTEST_ENV}")
   # Whole-specimen runs are too slow under the sanitizers; `make test-sanitize` skips label `slow`.
   if(n STREQUAL "test_study")
     # Every test of the comparison workflow, all eight hidden-effect scenarios: `make test-study` (label
@@ -33,11 +38,12 @@ foreach(t ${CLEAVE_DECK_TESTS})
   endif()
 endforeach()
 # The fast subset of the study tests in the normal `make test`: the checks, `cleave compare` end to end and two
-# hidden-effect scenarios (strength_heterogeneity found and recovered, nothing blamed when nothing is hidden).
-add_test(NAME deck_test_study_fast COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/decks/test_study.py
-  $<TARGET_FILE:cleave> --fast -j 2)
+# hidden-effect scenarios (strength_heterogeneity found and recovered, nothing blamed when nothing is hidden):
+# the tests marked `fast`.
+add_test(NAME deck_test_study_fast COMMAND /usr/bin/python3 -m pytest -q -rs
+  ${CMAKE_CURRENT_SOURCE_DIR}/decks/test_study.py --cleave $<TARGET_FILE:cleave> -m fast --jobs 2)
 set_tests_properties(deck_test_study_fast PROPERTIES TIMEOUT 1200 LABELS slow
-  WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR} ENVIRONMENT "${CLEAVE_PYTEST_ENV}")
 
 # Fuzz corpus replay: the libFuzzer harnesses of tests/fuzz built as plain programs (-DCLEAVE_FUZZ_REPLAY
 # with a small main) that run every input of their committed corpus once. A crash, a sanitizer report

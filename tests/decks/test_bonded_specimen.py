@@ -1,4 +1,3 @@
-#!/usr/bin/python3
 """A small bonded specimen compressed to failure (issue: parallel-bond model).
 
 Checks, on a 2D specimen of about 600 parallel-bonded disks loaded by two platens past its peak:
@@ -6,15 +5,15 @@ Checks, on a 2D specimen of about 600 parallel-bonded disks loaded by two platen
     boundary work at every thermo output once the platens have done measurable work;
   * the crack dump lists exactly `nbroken` cracks, and its tensile/shear counts equal ntensile/nshear;
   * bonds did break, the specimen passed its peak, and tensile cracks outnumber shear cracks.
-Run: /usr/bin/python3 tests/decks/test_bonded_specimen.py path/to/cleave
+Run: PYTHONPATH=tools /usr/bin/python3 -m pytest -q tests/decks/test_bonded_specimen.py --cleave build/cleave
 """
 import os
 import subprocess
-import sys
-import tempfile
 
-sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "tools"))
-from cleave_post import dump, logfile  # noqa: E402
+import numpy as np
+import pytest
+
+from cleave_post import dump, logfile
 
 DECK = """
 units si
@@ -44,48 +43,59 @@ run 0
 """
 
 
-def main():
-    cleave = os.path.abspath(sys.argv[1])
-    passed, failed = 0, []
-
-    def check(name, ok, detail=""):
-        nonlocal passed
-        if ok:
-            passed += 1
-        else:
-            failed.append(f"{name}: {detail}")
-
-    with tempfile.TemporaryDirectory() as tmp:
-        with open(os.path.join(tmp, "in.spec"), "w") as f:
-            f.write(DECK)
-        r = subprocess.run([cleave, "-in", "in.spec", "-screen", "none"], cwd=tmp, capture_output=True, text=True,
-                           timeout=800)
-        if r.returncode != 0:
-            print(r.stderr)
-            print("0 passed, 1 failed")
-            return 1
-        t = logfile.thermo(os.path.join(tmp, "log.cleave"), ["v_stress", "ebalance"], block=0)
-        wb = t["ebound"]
-        worst = 0.0
-        for i in range(len(wb)):
-            if wb[i] > 1e-3 * max(wb):
-                worst = max(worst, abs(t["ebalance"][i]) / wb[i])
-        check("energy balance within 1 % at every output", worst < 0.01, f"worst |ebalance|/ebound = {worst:.4f}")
-        check("specimen failed past its peak", t["v_stress"][-1] < 0.6 * max(t["v_stress"]),
-              f"final {t['v_stress'][-1]:.3g} vs peak {max(t['v_stress']):.3g}")
-        nbroken, nt, ns = int(t["nbroken"][-1]), int(t["ntensile"][-1]), int(t["nshear"][-1])
-        check("bonds broke", nbroken > 10, f"nbroken = {nbroken}")
-        check("tensile cracks outnumber shear cracks", nt > ns, f"{nt} tensile vs {ns} shear")
-        frames = dump.read_dump(os.path.join(tmp, "cracks.dump"))
-        mode = frames[-1]["mode"] if frames and frames[-1].n else dump.np.zeros(0)
-        check("crack dump lists exactly nbroken cracks", len(mode) == nbroken, f"{len(mode)} rows vs {nbroken}")
-        check("crack modes match ntensile/nshear", (int((mode == 1).sum()), int((mode == 2).sum())) == (nt, ns),
-              f"dump {(int((mode == 1).sum()), int((mode == 2).sum()))} vs thermo {(nt, ns)}")
-    for f in failed:
-        print("FAIL", f)
-    print(f"{passed} passed, {len(failed)} failed")
-    return 1 if failed else 0
+@pytest.fixture(scope="module")
+def run(cleave, workdir):
+    """The specimen run once for the module: (thermo of its loading block, the crack dump's last frame)."""
+    with open(os.path.join(workdir, "in.spec"), "w") as f:
+        f.write(DECK)
+    r = subprocess.run([cleave, "-in", "in.spec", "-screen", "none"], cwd=workdir, capture_output=True, text=True,
+                       timeout=800)
+    assert r.returncode == 0, r.stderr
+    t = logfile.thermo(os.path.join(workdir, "log.cleave"), ["v_stress", "ebalance"], block=0)
+    frames = dump.read_dump(os.path.join(workdir, "cracks.dump"))
+    return t, frames
 
 
-if __name__ == "__main__":
-    sys.exit(main())
+def test_energy_balance_within_1_percent_at_every_output(run):
+    t, _ = run
+    wb = t["ebound"]
+    worst = 0.0
+    for i in range(len(wb)):
+        if wb[i] > 1e-3 * max(wb):
+            worst = max(worst, abs(t["ebalance"][i]) / wb[i])
+    assert worst < 0.01, f"worst |ebalance|/ebound = {worst:.4f}"
+
+
+def test_specimen_failed_past_its_peak(run):
+    t, _ = run
+    assert t["v_stress"][-1] < 0.6 * max(t["v_stress"]), \
+        f"final {t['v_stress'][-1]:.3g} vs peak {max(t['v_stress']):.3g}"
+
+
+def test_bonds_broke(run):
+    t, _ = run
+    assert int(t["nbroken"][-1]) > 10, f"nbroken = {int(t['nbroken'][-1])}"
+
+
+def test_tensile_cracks_outnumber_shear_cracks(run):
+    t, _ = run
+    nt, ns = int(t["ntensile"][-1]), int(t["nshear"][-1])
+    assert nt > ns, f"{nt} tensile vs {ns} shear"
+
+
+def _modes(frames):
+    return frames[-1]["mode"] if frames and frames[-1].n else np.zeros(0)
+
+
+def test_crack_dump_lists_exactly_nbroken_cracks(run):
+    t, frames = run
+    mode, nbroken = _modes(frames), int(t["nbroken"][-1])
+    assert len(mode) == nbroken, f"{len(mode)} rows vs {nbroken}"
+
+
+def test_crack_modes_match_ntensile_nshear(run):
+    t, frames = run
+    mode = _modes(frames)
+    nt, ns = int(t["ntensile"][-1]), int(t["nshear"][-1])
+    got = (int((mode == 1).sum()), int((mode == 2).sum()))
+    assert got == (nt, ns), f"dump {got} vs thermo {(nt, ns)}"

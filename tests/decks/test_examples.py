@@ -1,4 +1,3 @@
-#!/usr/bin/python3
 """The shipped examples run (at quick resolution) and give well-formed, physically sane output.
 
 ucs_flaw via tools/ucs_sweep.py for alpha = 0 and intact: results.csv has the documented columns,
@@ -8,98 +7,198 @@ the pole particles), with a tensile strength in a sane range and mostly tensile 
 specimen must be the strongest of the three. Honest scope: the full dip-angle trend of the paper is
 NOT asserted here, because the quick resolution does not resolve
 the 1 mm flaw (see examples/ucs_flaw/README.md).
-Run: /usr/bin/python3 tests/decks/test_examples.py path/to/cleave
+Run: PYTHONPATH=tools /usr/bin/python3 -m pytest -q tests/decks/test_examples.py --cleave build/cleave
 """
 import csv
 import os
 import re
 import subprocess
-import sys
-import tempfile
+
+import pytest
+
+from cleave_post import logfile
 
 ROOT = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..")
-sys.path.insert(0, os.path.join(ROOT, "tools"))
-from cleave_post import logfile  # noqa: E402
-
 COLUMNS = ["dip_angle_deg", "peak_strength_MPa", "peak_strain_percent", "E_GPa", "n_cracks", "n_tensile",
            "n_shear", "n_bonds", "n_broken", "damage_D"]
+ANGLES = ["0", "90", "intact"]
 
 
-def main():
-    cleave = os.path.abspath(sys.argv[1])
-    passed, failed = 0, []
-
-    def check(name, ok, detail=""):
-        nonlocal passed
-        if ok:
-            passed += 1
-        else:
-            failed.append(f"{name}: {detail}")
-
-    with tempfile.TemporaryDirectory() as tmp:
-        r = subprocess.run(["/usr/bin/python3", os.path.join(ROOT, "tools", "ucs_sweep.py"), "--res", "quick",
-                            "--angles", "0,90,intact", "-j", "2", "-o", tmp, "--cleave", cleave],
-                           capture_output=True, text=True, timeout=1500)
-        check("sweep tool runs", r.returncode == 0, r.stderr[-2000:])
-        if r.returncode == 0:
-            with open(os.path.join(tmp, "results.csv")) as f:
-                rows = list(csv.DictReader(f))
-            check("results.csv columns", rows and list(rows[0].keys()) == COLUMNS, str(rows[:1]))
-            check("results.csv rows", [x["dip_angle_deg"] for x in rows] == ["0", "90", "intact"], str(rows))
-            if len(rows) == 3:
-                pk = {x["dip_angle_deg"]: float(x["peak_strength_MPa"]) for x in rows}
-                check("peak strength rises from 0 to 90 degrees", pk["0"] < pk["90"], str(pk))
-                check("the intact specimen is stronger than the 0-degree one", pk["intact"] > pk["0"], str(pk))
-                # The flawed specimen closest to intact (flaw along the load) is still weaker: at the
-                # quick resolution 69.6 against 75.0 MPa in results_quick_calibrated.csv.
-                check("the intact specimen is stronger than the 90-degree one", pk["intact"] > pk["90"], str(pk))
-            for row in rows:
-                a = row["dip_angle_deg"]
-                check(f"{a}: tensile cracks outnumber shear", int(row["n_tensile"]) > int(row["n_shear"]), str(row))
-                check(f"{a}: cracks = broken bonds", int(row["n_cracks"]) == int(row["n_broken"]), str(row))
-                check(f"{a}: peak strength positive", float(row["peak_strength_MPa"]) > 1, str(row))
-                t = logfile.thermo(os.path.join(tmp, f"a{a}", "log.cleave"), ["v_stress", "ebalance"], block=0)
-                wb = t["ebound"]
-                worst = max(abs(t["ebalance"][i]) / wb[i] for i in range(len(wb)) if wb[i] > 1e-3 * max(wb))
-                check(f"{a}: energy balance within 1 %", worst < 0.01, f"{worst:.4f}")
-                check(f"{a}: run passed its peak", t["v_stress"][-1] < 0.7 * max(t["v_stress"]), "")
-        # The time step: `timestep auto ${dt_safety}`, 0.8 of the critical one by default (the quick set),
-        # 1.0 from red_sandstone_calibrated.yaml, and the command line wins over both.
-        def dt_ratio(log_text):
-            m = re.search(r"timestep auto: critical ([0-9.e+-]+) s, using ([0-9.e+-]+) s", log_text)
-            return float(m.group(2)) / float(m.group(1)) if m else None
-        if r.returncode == 0:
-            check("quick set: timestep auto 0.8", abs(dt_ratio(open(os.path.join(tmp, "a0", "log.cleave")).read())
-                                                      - 0.8) < 1e-5, "")
-        short = os.path.join(ROOT, "examples", "ucs_flaw", "in.ucs")
-        for extra, want in ((["-var", "params", "red_sandstone_calibrated.yaml"], 1.0),
-                            (["-var", "params", "red_sandstone_calibrated.yaml", "-var", "dt_safety", "0.5"], 0.5)):
-            d = tempfile.mkdtemp(dir=tmp)
-            r2 = subprocess.run([cleave, "-in", short, "-var", "alpha", "intact", "-var", "res", "quick", "-var",
-                                 "max_steps", "10", "-screen", "none"] + extra, cwd=d, capture_output=True, text=True, timeout=600,
-                                env=dict(os.environ, OMP_NUM_THREADS="1"))
-            got = dt_ratio(open(os.path.join(d, "log.cleave")).read()) if r2.returncode == 0 else None
-            check(f"timestep auto {want} with {' '.join(extra)}", got is not None and abs(got - want) < 1e-5,
-                  f"{got} {r2.stderr[-500:]}")
-        bz = os.path.join(tmp, "brazilian")
-        os.makedirs(bz)
-        r = subprocess.run([cleave, "-in", os.path.join(ROOT, "examples", "brazilian", "in.brazilian"), "-var", "res",
-                            "quick", "-screen", "none"], cwd=bz, capture_output=True, text=True, timeout=900,
-                           env=dict(os.environ, OMP_NUM_THREADS="1"))
-        check("brazilian runs", r.returncode == 0, r.stderr[-2000:])
-        if r.returncode == 0:
-            text = open(os.path.join(bz, "log.cleave")).read()
-            st = [float(l.split()[1]) for l in text.splitlines() if l.startswith("tensile_strength_MPa")]
-            check("brazilian: split detected", "split 1" in text, text[-500:])
-            # A pole-crushing stop gives ~0.1 MPa; the split of the calibrated set ~18-20 MPa.
-            check("brazilian: tensile strength in range", len(st) == 1 and 2 < st[0] < 60, str(st))
-            t = logfile.thermo(os.path.join(bz, "log.cleave"), ["v_sigma_t", "ntensile", "nshear"], block=0)
-            check("brazilian: tensile cracks outnumber shear", t["ntensile"][-1] > t["nshear"][-1], "")
-    for f in failed:
-        print("FAIL", f)
-    print(f"{passed} passed, {len(failed)} failed")
-    return 1 if failed else 0
+@pytest.fixture(scope="module")
+def sweep(cleave, workdir):
+    """tools/ucs_sweep.py at quick resolution for 0, 90 degrees and intact, once: (folder, rows of results.csv
+    by angle); the sweep's return code is checked by test_sweep_tool_runs."""
+    out = os.path.join(workdir, "sweep")
+    r = subprocess.run(["/usr/bin/python3", os.path.join(ROOT, "tools", "ucs_sweep.py"), "--res", "quick",
+                        "--angles", ",".join(ANGLES), "-j", "2", "-o", out, "--cleave", cleave],
+                       capture_output=True, text=True, timeout=1500)
+    rows = []
+    if r.returncode == 0:
+        with open(os.path.join(out, "results.csv")) as f:
+            rows = list(csv.DictReader(f))
+    return r, out, rows
 
 
-if __name__ == "__main__":
-    sys.exit(main())
+def _ok(sweep):
+    r, out, rows = sweep
+    assert r.returncode == 0, r.stderr[-2000:]
+    return out, rows
+
+
+def _row(sweep, angle):
+    out, rows = _ok(sweep)
+    by = {x["dip_angle_deg"]: x for x in rows}
+    assert angle in by, str(rows)
+    return out, by[angle]
+
+
+def test_sweep_tool_runs(sweep):
+    _ok(sweep)
+
+
+def test_results_csv_columns(sweep):
+    _, rows = _ok(sweep)
+    assert rows and list(rows[0].keys()) == COLUMNS, str(rows[:1])
+
+
+def test_results_csv_rows(sweep):
+    _, rows = _ok(sweep)
+    assert [x["dip_angle_deg"] for x in rows] == ANGLES, str(rows)
+
+
+def _peaks(sweep):
+    _, rows = _ok(sweep)
+    assert len(rows) == 3, str(rows)
+    return {x["dip_angle_deg"]: float(x["peak_strength_MPa"]) for x in rows}
+
+
+def test_peak_strength_rises_from_0_to_90_degrees(sweep):
+    pk = _peaks(sweep)
+    assert pk["0"] < pk["90"], str(pk)
+
+
+def test_intact_stronger_than_0_degrees(sweep):
+    pk = _peaks(sweep)
+    assert pk["intact"] > pk["0"], str(pk)
+
+
+def test_intact_stronger_than_90_degrees(sweep):
+    # The flawed specimen closest to intact (flaw along the load) is still weaker: at the
+    # quick resolution 69.6 against 75.0 MPa in results_quick_calibrated.csv.
+    pk = _peaks(sweep)
+    assert pk["intact"] > pk["90"], str(pk)
+
+
+@pytest.mark.parametrize("angle", ANGLES)
+def test_tensile_cracks_outnumber_shear(sweep, angle):
+    _, row = _row(sweep, angle)
+    assert int(row["n_tensile"]) > int(row["n_shear"]), str(row)
+
+
+@pytest.mark.parametrize("angle", ANGLES)
+def test_cracks_equal_broken_bonds(sweep, angle):
+    _, row = _row(sweep, angle)
+    assert int(row["n_cracks"]) == int(row["n_broken"]), str(row)
+
+
+@pytest.mark.parametrize("angle", ANGLES)
+def test_peak_strength_positive(sweep, angle):
+    _, row = _row(sweep, angle)
+    assert float(row["peak_strength_MPa"]) > 1, str(row)
+
+
+def _thermo(sweep, angle):
+    out, _ = _row(sweep, angle)
+    return logfile.thermo(os.path.join(out, f"a{angle}", "log.cleave"), ["v_stress", "ebalance"], block=0)
+
+
+@pytest.mark.parametrize("angle", ANGLES)
+def test_energy_balance_within_1_percent(sweep, angle):
+    t = _thermo(sweep, angle)
+    wb = t["ebound"]
+    worst = max(abs(t["ebalance"][i]) / wb[i] for i in range(len(wb)) if wb[i] > 1e-3 * max(wb))
+    assert worst < 0.01, f"{worst:.4f}"
+
+
+@pytest.mark.parametrize("angle", ANGLES)
+def test_run_passed_its_peak(sweep, angle):
+    t = _thermo(sweep, angle)
+    assert t["v_stress"][-1] < 0.7 * max(t["v_stress"])
+
+
+# The time step: `timestep auto ${dt_safety}`, 0.8 of the critical one by default (the quick set),
+# 1.0 from red_sandstone_calibrated.yaml, and the command line wins over both.
+def dt_ratio(log_text):
+    m = re.search(r"timestep auto: critical ([0-9.e+-]+) s, using ([0-9.e+-]+) s", log_text)
+    return float(m.group(2)) / float(m.group(1)) if m else None
+
+
+def test_quick_set_timestep_auto_0_8(sweep):
+    out, _ = _row(sweep, "0")
+    got = dt_ratio(open(os.path.join(out, "a0", "log.cleave")).read())
+    assert got is not None and abs(got - 0.8) < 1e-5, got
+
+
+def _ucs_deck():
+    with open(os.path.join(ROOT, "examples", "ucs_flaw", "in.ucs")) as f:
+        return f.read()
+
+
+def test_ucs_deck_has_one_run_2000000():
+    assert _ucs_deck().count("run          2000000") == 1
+
+
+@pytest.mark.parametrize("extra, want", [
+    (["-var", "params", "red_sandstone_calibrated.yaml"], 1.0),
+    (["-var", "params", "red_sandstone_calibrated.yaml", "-var", "dt_safety", "0.5"], 0.5)])
+def test_timestep_auto_from_params_and_command_line(cleave, workdir, extra, want):
+    deck = _ucs_deck()
+    assert deck.count("run          2000000") == 1
+    short = os.path.join(workdir, "in.ucs_short")
+    with open(short, "w") as f:
+        f.write(deck.replace("run          2000000", "run          10"))
+    d = os.path.join(workdir, f"dt_{want}")
+    os.makedirs(d, exist_ok=True)
+    r2 = subprocess.run([cleave, "-in", short, "-var", "alpha", "intact", "-var", "res", "quick", "-screen",
+                         "none"] + extra, cwd=d, capture_output=True, text=True, timeout=600,
+                        env=dict(os.environ, OMP_NUM_THREADS="1"))
+    got = dt_ratio(open(os.path.join(d, "log.cleave")).read()) if r2.returncode == 0 else None
+    assert got is not None and abs(got - want) < 1e-5, f"{got} {r2.stderr[-500:]}"
+
+
+@pytest.fixture(scope="module")
+def brazilian(cleave, workdir):
+    """examples/brazilian at quick resolution, once: (result, folder)."""
+    bz = os.path.join(workdir, "brazilian")
+    os.makedirs(bz, exist_ok=True)
+    r = subprocess.run([cleave, "-in", os.path.join(ROOT, "examples", "brazilian", "in.brazilian"), "-var", "res",
+                        "quick", "-screen", "none"], cwd=bz, capture_output=True, text=True, timeout=900,
+                       env=dict(os.environ, OMP_NUM_THREADS="1"))
+    return r, bz
+
+
+def _bz_log(brazilian):
+    r, bz = brazilian
+    assert r.returncode == 0, r.stderr[-2000:]
+    return os.path.join(bz, "log.cleave")
+
+
+def test_brazilian_runs(brazilian):
+    _bz_log(brazilian)
+
+
+def test_brazilian_split_detected(brazilian):
+    text = open(_bz_log(brazilian)).read()
+    assert "split 1" in text, text[-500:]
+
+
+def test_brazilian_tensile_strength_in_range(brazilian):
+    text = open(_bz_log(brazilian)).read()
+    st = [float(ln.split()[1]) for ln in text.splitlines() if ln.startswith("tensile_strength_MPa")]
+    # A pole-crushing stop gives ~0.1 MPa; the split of the calibrated set ~18-20 MPa.
+    assert len(st) == 1 and 2 < st[0] < 60, str(st)
+
+
+def test_brazilian_tensile_cracks_outnumber_shear(brazilian):
+    t = logfile.thermo(_bz_log(brazilian), ["v_sigma_t", "ntensile", "nshear"], block=0)
+    assert t["ntensile"][-1] > t["nshear"][-1]

@@ -1,7 +1,6 @@
-#!/usr/bin/python3
 """cleave's files read by the programs they are meant for.
 
-Usage: /usr/bin/python3 tests/decks/test_formats.py /path/to/build/cleave
+Usage: PYTHONPATH=tools /usr/bin/python3 -m pytest -q tests/decks/test_formats.py --cleave build/cleave
 
 Runs a small bonded 3D compression (bonds break, contacts carry shear) and a periodic deck in a
 temporary directory, then reads what they wrote with the external readers:
@@ -12,44 +11,33 @@ temporary directory, then reads what they wrote with the external readers:
     write_dump and compared with cleave's own numbers; image flags through a periodic box;
   - h5py (python3-h5py) and MDAnalysis's H5MDReader (python3-mdanalysis): the H5MD file;
   - VTK (python3-vtk9): the .vtp files (vtkXMLPolyDataReader); the .pvd series with xml.etree.
-A reader that is not installed makes its checks SKIP, printed loudly (tools/setup.sh installs them).
-Prints 'N passed, M failed, K skipped' and exits 1 on any failure.
+tools/setup.sh installs every reader: one that does not import, or a missing `lmp`, fails its tests.
+The two decks run once for the module (fixture `runs`).
 """
+import importlib
 import os
 import re
 import shutil
 import subprocess
-import sys
-import tempfile
-import traceback
 import xml.etree.ElementTree as ET
 
 import numpy as np
+import pytest
 
-TESTS = []
 CLEAVE = None
 TMP = None
 RUN = {}
 
 
-class Skip(Exception):
-    pass
-
-
-def test(fn):
-    TESTS.append(fn)
-    return fn
-
-
 def need(module):
     try:
-        return __import__(module, fromlist=["_"])
-    except Exception as e:  # not installed, or broken
-        raise Skip(f"python module '{module}' is not available ({e.__class__.__name__}: {e}); "
-                   f"tools/setup.sh installs it") from None
+        return importlib.import_module(module)
+    except Exception as e:  # not installed, or broken: a broken install
+        pytest.fail(f"python module '{module}' does not import ({e.__class__.__name__}: {e}); "
+                    f"tools/setup.sh installs it")
 
 
-def cleave(deck, name):
+def run_cleave(deck, name):
     path = os.path.join(TMP, name + ".in")
     with open(path, "w") as f:
         f.write(deck)
@@ -61,8 +49,7 @@ def cleave(deck, name):
 
 def lmp(deck, name):
     exe = shutil.which("lmp") or shutil.which("lmp_serial")
-    if not exe:
-        raise Skip("Debian's LAMMPS (`lmp`, apt package lammps) is not installed; tools/setup.sh installs it")
+    assert exe, "Debian's LAMMPS (`lmp`, apt package lammps) is not installed; tools/setup.sh installs it"
     path = os.path.join(TMP, name + ".lmp")
     with open(path, "w") as f:
         f.write(deck)
@@ -147,11 +134,15 @@ write_data periodic.data
 """
 
 
-def setup_runs():
+@pytest.fixture(scope="module")
+def runs(cleave, workdir):
+    """Both decks run once, in the module's folder; their text dumps read into RUN."""
+    global CLEAVE, TMP
+    CLEAVE, TMP = cleave, workdir
     deck = SPECIMEN
     os.makedirs(os.path.join(TMP, "vtk"), exist_ok=True)
-    cleave(deck, "specimen")
-    cleave(PERIODIC, "periodic")
+    run_cleave(deck, "specimen")
+    run_cleave(PERIODIC, "periodic")
     RUN["dump"] = read_text_dump(os.path.join(TMP, "dump.atoms"))
     RUN["bonds"] = read_text_dump(os.path.join(TMP, "bonds.local"))
     RUN["cracks"] = read_text_dump(os.path.join(TMP, "cracks.local"))
@@ -159,12 +150,16 @@ def setup_runs():
     last = max(RUN["dump"])
     assert last == 600, f"last snapshot at {last}"
     assert len(col(RUN["cracks"][600], "id1")) > 0, "no bond broke: the deck should load the specimen harder"
+    return RUN
+
+
+def test_decks_run(runs):
+    assert runs["dump"] and runs["periodic"]
 
 
 # ------------------------------------------------------------------ ASE
 
-@test
-def ase_reads_every_snapshot_of_the_custom_dump():
+def test_ase_reads_every_snapshot_of_the_custom_dump(runs):
     ase_io = need("ase.io")
     frames = ase_io.read(os.path.join(TMP, "dump.atoms"), format="lammps-dump-text", index=":")
     steps = sorted(RUN["dump"])
@@ -182,8 +177,7 @@ def ase_reads_every_snapshot_of_the_custom_dump():
 
 # ------------------------------------------------------------------ LAMMPS's LogFile
 
-@test
-def lammps_logfile_parses_the_thermo_output():
+def test_lammps_logfile_parses_the_thermo_output(runs):
     formats = need("lammps.formats")
     header = next((l for l in open(os.path.join(TMP, "specimen.log")) if "Step" in l), "")
     why = ("lammps.formats.LogFile takes only a line that starts with 'Step ' as the thermo header; "
@@ -209,8 +203,7 @@ def lammps_dump(path):
     return snaps[max(snaps)]
 
 
-@test
-def lammps_read_data_of_the_sphere_data_file():
+def test_lammps_read_data_of_the_sphere_data_file(runs):
     log = lmp("""units si
 atom_style sphere
 dimension 3
@@ -233,8 +226,7 @@ write_dump all custom lmp_data.atoms id type x y z vx vy vz radius mass omegax o
     assert np.allclose(col(got, "mass"), col(ref, "mass"), rtol=1e-9, atol=0), "masses differ"
 
 
-@test
-def lammps_read_data_of_the_hybrid_file_keeps_the_bonds():
+def test_lammps_read_data_of_the_hybrid_file_keeps_the_bonds(runs):
     log = lmp("""units si
 atom_style hybrid sphere bond
 dimension 3
@@ -247,8 +239,7 @@ read_data data.hybrid
     assert int(m.group(1)) == nb, f"LAMMPS read {m.group(1)} bonds, cleave had {nb} intact"
 
 
-@test
-def lammps_read_dump_gives_the_same_positions():
+def test_lammps_read_dump_gives_the_same_positions(runs):
     lmp("""units si
 atom_style sphere
 dimension 3
@@ -266,8 +257,7 @@ write_dump all custom lmp_dump.atoms id x y z vx vy vz modify sort id format flo
         assert np.array_equal(col(got, c), col(ref, c)), f"{c}: LAMMPS read_dump changed velocities"
 
 
-@test
-def lammps_agrees_on_image_flags_and_unwrapped_positions():
+def test_lammps_agrees_on_image_flags_and_unwrapped_positions(runs):
     lmp("""units si
 atom_style sphere
 dimension 3
@@ -290,8 +280,7 @@ write_dump all custom lmp_periodic.atoms id x y z ix iy iz xu yu modify sort id 
 
 # ------------------------------------------------------------------ H5MD
 
-@test
-def h5py_reads_the_h5md_layout():
+def test_h5py_reads_the_h5md_layout(runs):
     h5py = need("h5py")
     with h5py.File(os.path.join(TMP, "traj.h5"), "r") as f:
         assert list(f["h5md"].attrs["version"]) == [1, 1]
@@ -320,8 +309,7 @@ def h5py_reads_the_h5md_layout():
         assert list(f["observables/nbroken/value"][:])[-1] == len(ids)
 
 
-@test
-def mdanalysis_h5md_reader_gives_the_same_positions():
+def test_mdanalysis_h5md_reader_gives_the_same_positions(runs):
     H5MD = need("MDAnalysis.coordinates.H5MD")
     # cleave writes no unit attributes by default (MDAnalysis 2.4 knows no "m"): convert_units=False.
     r = H5MD.H5MDReader(os.path.join(TMP, "traj.h5"), convert_units=False)
@@ -340,8 +328,7 @@ def mdanalysis_h5md_reader_gives_the_same_positions():
 
 # ------------------------------------------------------------------ VTK
 
-@test
-def pvd_series_lists_every_vtp():
+def test_pvd_series_lists_every_vtp(runs):
     tree = ET.parse(os.path.join(TMP, "vtk", "grains.pvd"))
     root = tree.getroot()
     assert root.tag == "VTKFile" and root.attrib["type"] == "Collection"
@@ -354,8 +341,7 @@ def pvd_series_lists_every_vtp():
     ET.parse(os.path.join(TMP, "vtk", "grains_cracks.pvd"))
 
 
-@test
-def vtk_reads_points_bonds_and_cracks():
+def test_vtk_reads_points_bonds_and_cracks(runs):
     vtk = need("vtk")
     from vtk.util.numpy_support import vtk_to_numpy
     r = vtk.vtkXMLPolyDataReader()
@@ -379,44 +365,3 @@ def vtk_reads_points_bonds_and_cracks():
     c.SetFileName(os.path.join(TMP, "vtk", "grains_600_cracks.vtp"))
     c.Update()
     assert c.GetOutput().GetNumberOfPoints() == len(col(RUN["cracks"][600], "id1"))
-
-
-def main():
-    global CLEAVE, TMP
-    if len(sys.argv) < 2:
-        print(__doc__)
-        return 2
-    CLEAVE = os.path.abspath(sys.argv[1])
-    TMP = tempfile.mkdtemp(prefix="cleave_formats_")
-    passed = failed = skipped = 0
-    try:
-        try:
-            setup_runs()
-        except Exception:
-            traceback.print_exc()
-            failed = 1
-            print("FAIL: the decks did not run")
-            return 1
-        for t in TESTS:
-            try:
-                t()
-                print(f"PASS: {t.__name__}")
-                passed += 1
-            except Skip as e:
-                print(f"SKIP: {t.__name__}: {e}")
-                skipped += 1
-            except Exception:
-                print(f"FAIL: {t.__name__}")
-                traceback.print_exc()
-                failed += 1
-    finally:
-        if failed == 0 and not os.environ.get("CLEAVE_KEEP_TEST_FILES"):
-            shutil.rmtree(TMP, ignore_errors=True)
-        elif failed:
-            print(f"(files kept in {TMP})")
-        print(f"{passed} passed, {failed} failed, {skipped} skipped")
-    return 1 if failed else 0
-
-
-if __name__ == "__main__":
-    sys.exit(main())

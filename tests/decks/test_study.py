@@ -1,12 +1,12 @@
-#!/usr/bin/python3
 """Tests of tools/cleave_study (`cleave compare | diagnose | calibrate`), ending with the tests on data with a
 hidden effect (issue 5).
 
-Usage: /usr/bin/python3 tests/decks/test_study.py /path/to/build/cleave [--only NAME[,NAME]] [--fast] [-j N]
+Usage: PYTHONPATH=tools /usr/bin/python3 -m pytest -q tests/decks/test_study.py --cleave build/cleave
+           [-m fast] [-k NAME] [--jobs N]
 
-`--fast` runs the subset of `make test` (ctest deck_test_study_fast): the fast checks, `cleave compare` end
-to end and two hidden-effect scenarios (strength_heterogeneity, none); without it every test runs (ctest
-deck_test_study, label `study`, `make test-study`).
+`-m fast` runs the subset of `make test` (ctest deck_test_study_fast; the tests marked `fast`): the fast
+checks, `cleave compare` end to end and two hidden-effect scenarios (strength_heterogeneity, none); without
+it every test runs (ctest deck_test_study, label `study`, `make test-study`).
 
 Fast checks first (catalogue, hooks, manifest, error definition, extraction, templates, a user effect
 declared in YAML only, `cleave compare` end to end). Then, for every effect of the catalogue, a test makes
@@ -18,57 +18,48 @@ asserts that the error falls by at least 70 % and that its parameter is recovere
 report calls it identifiable. A test without hidden effect asserts that nothing is blamed; a test whose
 hidden change is not in the catalogue (a Coulomb friction angle of the bond cement) asserts that no
 catalogued effect is credited with most of the error and that the report says where the residual lies.
-Runs are cached (by a hash of deck + variables) for the whole test run. Set CLEAVE_KEEP_TEST_OUTPUT=DIR to
-keep the reports. Prints 'N passed, M failed'; exits 1 on failure.
+Runs are cached (by a hash of deck + variables) for the whole module. Set cleave_KEEP_TEST_OUTPUT=DIR to
+keep the reports (in DIR/test_study, with hidden_results.yaml).
 """
 import math
 import os
-import shutil
 import subprocess
-import sys
-import tempfile
-import time
-import traceback
 
 import numpy as np
+import pytest
 import yaml
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 TOOLS = os.path.join(ROOT, "tools")
-sys.dont_write_bytecode = True
-sys.path.insert(0, TOOLS)
 
-from cleave_study import effects as fx  # noqa: E402
-from cleave_study import extract, hidden, objective, study, units  # noqa: E402
+from cleave_study import effects as fx
+from cleave_study import extract, hidden, objective, study, units
 
-PY = "/usr/bin/python3" if os.path.exists("/usr/bin/python3") else sys.executable
-TESTS = []
-CLEAVE = None
+PY = "/usr/bin/python3"
 TMP = None
 JOBS = 2
 CACHE = None
 RESULTS = {}
 
 
-def test(fn):
-    TESTS.append(fn)
-    return fn
-
-
-class Skip(Exception):
-    pass
-
-
-def need_cleave():
-    if not CLEAVE:
-        raise Skip("no cleave binary given")
+@pytest.fixture(scope="module", autouse=True)
+def _env(workdir, jobs):
+    """The module's folder, its run cache and the number of concurrent runs; at the end, the summary of every
+    hidden-effect scenario that ran (and DIR/test_study/hidden_results.yaml with cleave_KEEP_TEST_OUTPUT)."""
+    global TMP, JOBS, CACHE
+    TMP, JOBS, CACHE = workdir, jobs, os.path.join(workdir, "cache")
+    yield
+    for res in RESULTS.values():
+        print("  " + hidden.summary(res))
+    if RESULTS and os.environ.get("cleave_KEEP_TEST_OUTPUT"):
+        write_results(os.path.join(TMP, "hidden_results.yaml"))
 
 
 # ----------------------------------------------------------------------------------------------------------
 # fast checks
 
-@test
-def catalogue_has_every_effect_with_docs():
+@pytest.mark.fast
+def test_catalogue_has_every_effect_with_docs():
     cat = fx.load_catalogue()
     want = {"crack_closure", "strength_heterogeneity", "rolling_resistance", "platen_friction",
             "rate_dependence", "flaw_filling"}
@@ -80,8 +71,8 @@ def catalogue_has_every_effect_with_docs():
             assert p.lo < p.hi and p.lo <= p.default <= p.hi
 
 
-@test
-def hooks_join_and_conflict():
+@pytest.mark.fast
+def test_hooks_join_and_conflict():
     cat = fx.load_catalogue()
     h = fx.combine_hooks({"strength_heterogeneity": {"weibull_shape": 3.0}, "crack_closure": {"fraction": 0.2,
                           "aperture": 1e-6}, "platen_friction": {"mu": 0.25}}, cat)
@@ -105,8 +96,8 @@ def hooks_join_and_conflict():
         raise AssertionError("a bare `off:` key (YAML boolean) must be refused")
 
 
-@test
-def units_and_normalised_coordinates():
+@pytest.mark.fast
+def test_units_and_normalised_coordinates():
     assert units.si("35GPa") == 35e9 and units.si("0.2mm") == 2e-4 and units.si(3) == 3.0
     assert abs(units.si("0.1mm/s") - 1e-4) < 1e-15
     for log in (False, True):
@@ -132,8 +123,8 @@ def _study(d, manifest, extra=None):
     return p
 
 
-@test
-def manifest_and_error_definition():
+@pytest.mark.fast
+def test_manifest_and_error_definition():
     d = os.path.join(TMP, "errdef")
     e = np.linspace(0, 0.002, 200)
     s = 20e9 * e
@@ -160,9 +151,9 @@ def manifest_and_error_definition():
     assert obj.residuals(sim)[[i for i, x in enumerate(obj.entries) if x[0] == "b"][0]] == objective.PENALTY
 
 
-@test
-def significance_test_known_values():
-    """objective.f_test against tabulated F and chi^2 critical values (no scipy)."""
+@pytest.mark.fast
+def test_significance_test_known_values():
+    """objective.f_test against tabulated F and chi^2 critical values."""
     for F, p, nu, pv in ((4.225, 1, 26, 0.05), (7.721, 1, 26, 0.01), (4.103, 2, 10, 0.05)):
         _F, got, s2 = objective.f_test(1.0 + p * F * 1.0 / nu, 1.0, p, nu)   # s^2 = 1/nu < 1: F test
         close(_F, F, 1e-9, "F")
@@ -174,8 +165,8 @@ def significance_test_known_values():
     assert objective.f_test(5.0, 6.0, 1, 10)[:2] == (0.0, 1.0), "a fit that is worse: F = 0, p = 1"
 
 
-@test
-def extraction_is_the_same_for_measured_and_simulated():
+@pytest.mark.fast
+def test_extraction_is_the_same_for_measured_and_simulated():
     e = np.linspace(0, 0.002, 300)
     s = np.where(e < 0.0015, 25e9 * e, 25e9 * 0.0015 * (1 - (e - 0.0015) / 0.001))
     toe = np.r_[np.linspace(0, 1e-4, 20), 1e-4 + e]
@@ -190,12 +181,11 @@ def extraction_is_the_same_for_measured_and_simulated():
     close(o1["peak_strength"], 37.5, 0.005, "peak")
 
 
-@test
-def templates_run_with_and_without_hooks():
-    need_cleave()
+@pytest.mark.fast
+def test_templates_run_with_and_without_hooks(cleave):
     d = os.path.join(TMP, "tpl")
     os.makedirs(d, exist_ok=True)
-    base = [CLEAVE, "-var", "rmin", "0.0007", "-var", "porosity", "0.21", "-screen", "none"]
+    base = [cleave, "-var", "rmin", "0.0007", "-var", "porosity", "0.21", "-screen", "none"]
     for tpl, extra in (("ucs.in", []), ("ucs.in", ["-var", "flaw_angle", "30", "-var", "wall_extra", "friction 0.2"]),
                        ("brazilian.in", ["-var", "bond_extra", "distribution weibull weibull_shape 4"])):
         log = os.path.join(d, "log." + tpl)
@@ -208,11 +198,10 @@ def templates_run_with_and_without_hooks():
         assert np.max(t["v_stress"]) > 1e6, f"{tpl}: no load"
 
 
-@test
-def user_effect_from_yaml_only():
+@pytest.mark.fast
+def test_user_effect_from_yaml_only(cleave):
     """A new effect declared by a YAML file in the study's own catalogue folder: loaded, switched on through
     its hook, run; no code change."""
-    need_cleave()
     d = os.path.join(TMP, "user_effect")
     os.makedirs(os.path.join(d, "effects"), exist_ok=True)
     with open(os.path.join(d, "effects", "contact_damping.yaml"), "w") as fh:
@@ -225,16 +214,15 @@ def user_effect_from_yaml_only():
     st = study.Study(_study(d, m, {"catalogue": ["effects"], "effects": {"contact_damping": {"beta": 0.3}}}))
     assert "contact_damping" in st.catalogue and "rolling_resistance" in st.catalogue
     from cleave_study.runner import Runner, state
-    rn = Runner(st, CLEAVE, 1, os.path.join(d, "runs"), progress=False)
+    rn = Runner(st, cleave, 1, os.path.join(d, "runs"), progress=False)
     v = rn.test_vars(st.tests[0], state({}, st.effects_on))
     assert v["contact_extra"] == "damp_normal 0.3", v
     res = rn.run_many([(st.tests[0], state({}, st.effects_on))])
     assert res[0][0]["ok"], res[0][0].get("error")
 
 
-@test
-def compare_end_to_end():
-    need_cleave()
+@pytest.mark.fast
+def test_compare_end_to_end(cleave):
     d = os.path.join(TMP, "compare")
     e = np.linspace(0, 0.0012, 100)
     os.makedirs(d, exist_ok=True)
@@ -243,8 +231,9 @@ def compare_end_to_end():
                       {"id": "bz", "kind": "brazilian", "specimen": {"diameter_mm": 20},
                        "results": {"tensile_strength_MPa": {"value": 5.0, "std": 0.3}}}])
     sp = _study(d, m)
-    r = subprocess.run([PY, "-m", "cleave_study", "compare", sp, "-j", str(JOBS), "-o", os.path.join(d, "report"), "--cleave", CLEAVE,
-                        "--cache", CACHE], capture_output=True, text=True, env=dict(os.environ, PYTHONPATH=TOOLS))
+    r = subprocess.run([PY, "-m", "cleave_study", "compare", sp, "-j", str(JOBS), "-o", os.path.join(d, "report"),
+                        "--cleave", cleave, "--cache", CACHE], capture_output=True, text=True,
+                       env=dict(os.environ, PYTHONPATH=TOOLS))
     assert r.returncode == 0, r.stderr[-1500:]
     with open(os.path.join(d, "report", "report.yaml")) as fh:
         rep = yaml.safe_load(fh)
@@ -254,14 +243,13 @@ def compare_end_to_end():
         assert os.path.getsize(os.path.join(d, "report", f)) > 0, f
 
 
-@test
-def synthetic_lab_reproduced_by_its_truth():
+@pytest.mark.fast
+def test_synthetic_lab_reproduced_by_its_truth(cleave):
     """Noise-free synthetic measurements are reproduced exactly by their truth model (every residual 0): the
     synthetic lab reports what the study extracts from the truth's runs, its scalar results included (the
     peak of the smoothed record, not the raw maximum, which the row-to-row fluctuation of a tiny DEM
     specimen lifts by 2-4 %: a bias that no model state removes, and that hid rolling resistance's signature,
     compressive strengths up against the tensile one, from the hidden-effect test; docs/study.md)."""
-    need_cleave()
     from cleave_study import synth
     from cleave_study.objective import Evaluator
     from cleave_study.runner import Runner
@@ -272,12 +260,12 @@ def synthetic_lab_reproduced_by_its_truth():
               "results": ["tensile_strength_MPa"]}]
     sd = hidden.study_doc()
     truth = {"base": dict(hidden.TRUE_BASE), "effects": {"rolling_resistance": {"mu_r": 0.5}}, "vars": {}}
-    synth.make_synthetic(d, tests, sd, truth, noise=0.0, seed=1, binary=CLEAVE, jobs=JOBS, cache_dir=CACHE)
+    synth.make_synthetic(d, tests, sd, truth, noise=0.0, seed=1, binary=cleave, jobs=JOBS, cache_dir=CACHE)
     with open(os.path.join(d, "study.yaml"), "w") as fh:
         yaml.safe_dump(sd, fh)
     st = study.Study(os.path.join(d, "study.yaml"))
     obj = objective.Objective(st)
-    ev = Evaluator(st, Runner(st, CLEAVE, JOBS, CACHE, progress=False), obj)
+    ev = Evaluator(st, Runner(st, cleave, JOBS, CACHE, progress=False), obj)
     tb = {k: hidden.TRUE_BASE[k] for k in ("pb_emod", "pb_tensile")}   # the ties give the other three
     r, sim, _ = ev.evaluate([{"base": tb, "effects": truth["effects"]}])[0]
     bad = [(e[0], e[1], e[2], sim[e[0]].get(e[1])) for e, x in zip(obj.entries, r) if abs(x) > 1e-3]
@@ -285,8 +273,8 @@ def synthetic_lab_reproduced_by_its_truth():
     assert {("u_peak", "peak_strength"), ("bz", "tensile_strength")} <= {(e[0], e[1]) for e in obj.entries}
 
 
-@test
-def separating_test_specs():
+@pytest.mark.fast
+def test_separating_test_specs():
     """The extra tests an effect file proposes are built from the study's tests (no runs)."""
     d = os.path.join(TMP, "sep")
     m = _manifest(d, [{"id": "i", "kind": "ucs", "specimen": {"width_mm": 16, "height_mm": 32},
@@ -315,18 +303,19 @@ def close(a, b, rel, what=""):
         f"{what}: {a:.6g} vs expected {b:.6g} (tol {rel:.1%})"
 
 
-def scenario(name):
-    need_cleave()
+def scenario(name, cleave):
     if name not in RESULTS:
-        RESULTS[name] = hidden.run_scenario(name, os.path.join(TMP, "hidden"), CLEAVE, JOBS, CACHE)
+        RESULTS[name] = hidden.run_scenario(name, os.path.join(TMP, "hidden"), cleave, JOBS, CACHE)
         print("  " + hidden.summary(RESULTS[name]), flush=True)
     res = RESULTS[name]
     assert "error" not in res, f"{name}: {res['error']}"
     return res
 
 
-def _hidden_effect_test(name):
-    res = scenario(name)
+@pytest.mark.parametrize("name", [pytest.param("strength_heterogeneity", marks=pytest.mark.fast), "platen_friction",
+                                  "crack_closure", "rate_dependence", "flaw_filling", "rolling_resistance"])
+def test_hidden(cleave, name):
+    res = scenario(name, cleave)
     dg = res["diagnose"]
     rk = dg["ranking"]
     assert rk and rk[0]["effect"] == name, \
@@ -351,32 +340,23 @@ def _hidden_effect_test(name):
         with open(cal["parameter_file"]) as fh:
             pf = yaml.safe_load(fh)
         assert "weibull_shape" in pf["params"]["bond_extra"], pf["params"].get("bond_extra")
-        r = subprocess.run([CLEAVE, "-in", os.path.join(TOOLS, "cleave_study", "templates", "brazilian.in"),
+        r = subprocess.run([cleave, "-in", os.path.join(TOOLS, "cleave_study", "templates", "brazilian.in"),
                             "-var", "params_file", cal["parameter_file"], "-var", "rmin", "0.0007", "-var",
                             "porosity", "0.21", "-log", "none", "-screen", "none"], capture_output=True, text=True,
                            env=dict(os.environ, OMP_NUM_THREADS="1"))
         assert r.returncode == 0, r.stderr[-600:]
 
 
-for _name in ("strength_heterogeneity", "platen_friction", "crack_closure", "rate_dependence", "flaw_filling",
-              "rolling_resistance"):
-    def _f(n=_name):
-        _hidden_effect_test(n)
-    _f.__name__ = f"hidden_{_name}"
-    test(_f)
-
-
-@test
-def hidden_none_blames_nothing():
-    res = scenario("none")
+@pytest.mark.fast
+def test_hidden_none_blames_nothing(cleave):
+    res = scenario("none", cleave)
     dg = res["diagnose"]
     assert dg["blamed"] == [], f"nothing hidden, blamed: {dg['blamed']} ({dg['ranking'][:2]})"
     assert "nothing to blame" in dg["verdict"] or "no catalogued effect" in dg["verdict"], dg["verdict"]
 
 
-@test
-def hidden_not_in_catalogue_is_not_credited():
-    res = scenario("not_in_catalogue")
+def test_hidden_not_in_catalogue_is_not_credited(cleave):
+    res = scenario("not_in_catalogue", cleave)
     dg = res["diagnose"]
     rk = dg["ranking"]
     assert all(r["explained"] < 0.5 for r in rk), \
@@ -387,15 +367,6 @@ def hidden_not_in_catalogue_is_not_credited():
 
 
 # ----------------------------------------------------------------------------------------------------------
-
-# the subset of the normal `make test`: every check that runs no diagnosis, and two hidden-effect scenarios (one
-# hidden effect that diagnose must find and calibrate must recover, and none, where nothing may be blamed)
-FAST = {"catalogue_has_every_effect_with_docs", "hooks_join_and_conflict", "units_and_normalised_coordinates",
-        "manifest_and_error_definition", "significance_test_known_values",
-        "extraction_is_the_same_for_measured_and_simulated", "synthetic_lab_reproduced_by_its_truth",
-        "templates_run_with_and_without_hooks", "user_effect_from_yaml_only", "compare_end_to_end",
-        "separating_test_specs", "hidden_strength_heterogeneity", "hidden_none_blames_nothing"}
-
 
 def write_results(path):
     """The outcome of every hidden-effect scenario that ran (rank of the hidden effect, explained share, error
@@ -423,59 +394,3 @@ def write_results(path):
         out[name] = d
     with open(path, "w") as fh:
         yaml.safe_dump(out, fh, sort_keys=False)
-
-
-def main():
-    global CLEAVE, TMP, JOBS, CACHE
-    args = sys.argv[1:]
-    only = None
-    if "--fast" in args:
-        args.remove("--fast")
-        only = set(FAST)
-    if "--only" in args:
-        i = args.index("--only")
-        only = set(args[i + 1].split(","))
-        del args[i:i + 2]
-    if "-j" in args:
-        i = args.index("-j")
-        JOBS = int(args[i + 1])
-        del args[i:i + 2]
-    else:
-        JOBS = max(1, os.cpu_count() or 1)
-    CLEAVE = os.path.abspath(args[0]) if args else None
-    keep = os.environ.get("CLEAVE_KEEP_TEST_OUTPUT")
-    TMP = keep or tempfile.mkdtemp(prefix="cleave_study_")
-    os.makedirs(TMP, exist_ok=True)
-    CACHE = os.path.join(TMP, "cache")
-    passed, failed, skipped = 0, [], 0
-    t0 = time.time()
-    for fn in TESTS:
-        if only and fn.__name__ not in only:
-            continue
-        t1 = time.time()
-        try:
-            fn()
-        except Skip as s:
-            skipped += 1
-            print(f"SKIP {fn.__name__}: {s}")
-            continue
-        except Exception:  # noqa: BLE001 - report every failure, keep going
-            failed.append(fn.__name__)
-            print(f"FAIL {fn.__name__} ({time.time() - t1:.0f} s)\n{traceback.format_exc()}", flush=True)
-            continue
-        passed += 1
-        print(f"PASS {fn.__name__} ({time.time() - t1:.0f} s)", flush=True)
-    if RESULTS:
-        for res in RESULTS.values():
-            print("  " + hidden.summary(res))
-        if keep:
-            write_results(os.path.join(TMP, "hidden_results.yaml"))
-    if not keep:
-        shutil.rmtree(TMP, ignore_errors=True)
-    print(f"{passed} passed, {len(failed)} failed" + (f", {skipped} skipped" if skipped else "")
-          + f" ({time.time() - t0:.0f} s)")
-    return 1 if failed else 0
-
-
-if __name__ == "__main__":
-    sys.exit(main())

@@ -1,20 +1,18 @@
-#!/usr/bin/python3
 """Same deck, any thread count -> the same bits (issue 8; core/parallel.hpp).
 
-Usage: /usr/bin/python3 tests/decks/test_threads.py /path/to/build/cleave
+Usage: PYTHONPATH=tools /usr/bin/python3 -m pytest -q tests/decks/test_threads.py --cleave build/cleave
 
 Runs small decks that exercise every threaded loop -- the parallel-bond kernel with bonds breaking (2D,
 vectorised path; 3D), the contact pair loop with dashpot and rolling resistance, damping, walls, the
 neighbour rebuilds -- with -threads 1, 2 and 3, each deck with a fixed number of ownership chunks
 (`processors * chunks K`, core/chunks.hpp; at these sizes the automatic count would be 1) so that
 pairs and bonds across chunks take the cross-slot path, thermo at full precision (%.17g) and a final dump, and
-requires the logs' thermo rows and the dumps to be identical byte for byte. Prints 'N passed, M failed'
-and exits 1 on failure.
+requires the logs' thermo rows and the dumps to be identical byte for byte. One test per deck.
 """
 import os
 import subprocess
-import sys
-import tempfile
+
+import pytest
 
 DECKS = {
     # 2D bonded specimen loaded to failure: bonds break during the run (tensile and shear)
@@ -119,31 +117,14 @@ def run(binary, deck, threads, work):
     return thermo_rows(log), dump
 
 
-def main():
-    if len(sys.argv) < 2:
-        print(__doc__)
-        return 2
-    binary = os.path.abspath(sys.argv[1])
-    passed = failed = 0
-    for name, deck in DECKS.items():
-        with tempfile.TemporaryDirectory() as work:
-            try:
-                ref_rows, ref_dump = run(binary, deck, 1, os.path.join(work, name))
-                assert len(ref_rows) > 3, f"no thermo rows: {ref_rows}"
-                for t in (2, 3):
-                    rows, dump = run(binary, deck, t, os.path.join(work, name))
-                    for a, b in zip(ref_rows, rows):
-                        assert a == b, f"threads 1 vs {t}: thermo differs\n  {a}\n  {b}"
-                    assert len(rows) == len(ref_rows), f"threads {t}: {len(rows)} thermo rows, 1 thread {len(ref_rows)}"
-                    assert dump == ref_dump, f"threads 1 vs {t}: final dump differs"
-                print(f"PASS {name}: {len(ref_rows) - 1} thermo rows and the final dump identical for 1, 2, 3 threads")
-                passed += 1
-            except Exception as e:  # noqa: BLE001
-                print(f"FAIL {name}: {e}")
-                failed += 1
-    print(f"{passed} passed, {failed} failed")
-    return 1 if failed else 0
-
-
-if __name__ == "__main__":
-    sys.exit(main())
+@pytest.mark.parametrize("name", list(DECKS))
+def test_same_bits_for_1_2_3_threads(cleave, workdir, name):
+    deck = DECKS[name]
+    ref_rows, ref_dump = run(cleave, deck, 1, os.path.join(workdir, name))
+    assert len(ref_rows) > 3, f"no thermo rows: {ref_rows}"
+    for t in (2, 3):
+        rows, dump = run(cleave, deck, t, os.path.join(workdir, name))
+        for a, b in zip(ref_rows, rows):
+            assert a == b, f"threads 1 vs {t}: thermo differs\n  {a}\n  {b}"
+        assert len(rows) == len(ref_rows), f"threads {t}: {len(rows)} thermo rows, 1 thread {len(ref_rows)}"
+        assert dump == ref_dump, f"threads 1 vs {t}: final dump differs"

@@ -1,47 +1,38 @@
-#!/usr/bin/python3
 """Tests of tools/cleave_post (log and dump readers, observables) and of every tools/cleave_plot.py command.
 
-Usage: /usr/bin/python3 tests/decks/test_tools.py [/path/to/build/cleave]
+Usage: PYTHONPATH=tools /usr/bin/python3 -m pytest -q tests/decks/test_tools.py --cleave build/cleave
 
 Synthetic curves with known answers check the observables; small synthetic logs and dumps written here
 check the readers and that each plotting command writes a non-empty PNG. With the cleave binary, a tiny
-deck that needs no style checks the reader on a real log; a tiny 2D compression deck runs only when the
-binary lists the styles it needs (else a printed SKIP). Prints 'N passed, M failed' and exits 1 on failure.
+deck that needs no style checks the reader on a real log, and a tiny 2D compression deck (with a custom
+dump and the local crack and contact dumps) the plots of real output: a style it lacks, or a deck line the
+binary refuses, is a failure. Set CLEAVE_KEEP_TEST_OUTPUT=DIR to keep the files and PNGs in DIR/test_tools.
 """
 import math
 import os
-import shutil
 import subprocess
-import sys
-import tempfile
-import traceback
 
 import numpy as np
+import pytest
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 TOOLS = os.path.join(ROOT, "tools")
 PLOT = os.path.join(TOOLS, "cleave_plot.py")
 SHARED = os.path.join(os.path.dirname(ROOT), "shared", "data", "red_sandstone")
-sys.dont_write_bytecode = True  # no __pycache__ in the source tree
-sys.path.insert(0, TOOLS)
 
-from cleave_post import dump as dp  # noqa: E402
-from cleave_post import logfile as lf  # noqa: E402
-from cleave_post import observables as ob  # noqa: E402
+from cleave_post import dump as dp
+from cleave_post import logfile as lf
+from cleave_post import observables as ob
 
-PY = "/usr/bin/python3" if os.path.exists("/usr/bin/python3") else sys.executable
-TESTS = []
-CLEAVE = None
+PY = "/usr/bin/python3"
 TMP = None
 
 
-def test(fn):
-    TESTS.append(fn)
-    return fn
-
-
-class Skip(Exception):
-    pass
+@pytest.fixture(scope="module", autouse=True)
+def _tmp(workdir):
+    """The module's folder (conftest workdir) for tmpdir()."""
+    global TMP
+    TMP = workdir
 
 
 def close(a, b, rel, what=""):
@@ -286,8 +277,7 @@ def tmpdir(name):
 # observables on synthetic curves with known answers
 
 
-@test
-def tangent_modulus_of_linear_then_softening():
+def test_tangent_modulus_of_linear_then_softening():
     E = 30e9
     e, s = curve_linear_softening(E=E)
     close(ob.tangent_modulus(e, s), E, 0.01, "E_t50")
@@ -299,8 +289,7 @@ def tangent_modulus_of_linear_then_softening():
     close(ob.post_peak_drop(e, s), 0.9, 1e-6, "post-peak drop")
 
 
-@test
-def tangent_modulus_coarse_and_noisy():
+def test_tangent_modulus_coarse_and_noisy():
     E = 30e9
     e, s = curve_linear_softening(n=40, E=E)  # coarse: only a few rows in the 40-60 % band
     close(ob.tangent_modulus(e, s), E, 0.01, "E_t50 coarse")
@@ -310,8 +299,7 @@ def tangent_modulus_coarse_and_noisy():
     close(ob.tangent_modulus(e, s), E, 0.03, "E_t50 noisy")
 
 
-@test
-def stages_of_linear_then_softening():
+def test_stages_of_linear_then_softening():
     E, e1 = 30e9, 0.01
     e, s = curve_linear_softening(E=E, e1=e1)
     r = ob.stages(e, s)
@@ -325,8 +313,7 @@ def stages_of_linear_then_softening():
     assert not r["warnings"], r["warnings"]
 
 
-@test
-def stages_of_concave_start():
+def test_stages_of_concave_start():
     e, s, k = curve_concave()
     r = ob.stages(e, s)
     close(r["eps_cc"], k["ej"], 0.02, "eps_cc at the junction")
@@ -337,8 +324,7 @@ def stages_of_concave_start():
     assert r["sigma_cc"] < r["sigma_ci"] < r["sigma_cd"] < r["sigma_c"]
 
 
-@test
-def stages_of_concave_start_noisy():
+def test_stages_of_concave_start_noisy():
     for seed in range(3):
         e, s, k = curve_concave(n=300)
         s = s + 0.003 * s.max() * np.random.default_rng(seed).standard_normal(len(s))
@@ -348,8 +334,7 @@ def stages_of_concave_start_noisy():
         close(r["eps_cd"], k["e2"] + 0.3 * k["e2"], 0.05, f"eps_cd noisy seed {seed}")
 
 
-@test
-def stages_with_pre_peak_stress_drop():
+def test_stages_with_pre_peak_stress_drop():
     E, e1 = 30e9, 0.01
     e, s = curve_linear_softening(n=400, E=E, e1=e1)
     s = s.copy()
@@ -362,8 +347,7 @@ def stages_with_pre_peak_stress_drop():
     assert r["sigma_ci"] < r["sigma_cd"] < r["sigma_c"], r
 
 
-@test
-def crack_initiation_from_crack_count():
+def test_crack_initiation_from_crack_count():
     E, e1 = 30e9, 0.01
     e, s = curve_linear_softening(E=E, e1=e1)
     cracks = np.where(e >= 0.008, np.floor((e - 0.008) * 1e5) + 1, 0)
@@ -383,8 +367,7 @@ def crack_initiation_from_crack_count():
     assert r["warnings"]
 
 
-@test
-def poisson_and_volumetric_reversal():
+def test_poisson_and_volumetric_reversal():
     E, e1, nu = 30e9, 0.01, 0.2
     e, s = curve_linear_softening(E=E, e1=e1)
     ed = 0.008
@@ -410,8 +393,7 @@ def poisson_and_volumetric_reversal():
     close(r3["eps_cd"], ed + (1 - 2 * nu) / (4 * c), 0.01, "3D eps_cd")
 
 
-@test
-def observables_reject_bad_input():
+def test_observables_reject_bad_input():
     try:
         ob.stages([0, 1], [0, 1])
     except ValueError:
@@ -428,8 +410,7 @@ def observables_reject_bad_input():
 # readers
 
 
-@test
-def log_reader_blocks_and_messages():
+def test_log_reader_blocks_and_messages():
     d = tmpdir("log")
     e, s = curve_linear_softening(n=50)
     rows = thermo_rows(e, s)
@@ -461,8 +442,7 @@ def log_reader_blocks_and_messages():
         raise AssertionError("missing column accepted")
 
 
-@test
-def log_reader_nan_and_gzip():
+def test_log_reader_nan_and_gzip():
     import gzip
     d = tmpdir("log2")
     path = os.path.join(d, "log.gz")
@@ -477,8 +457,7 @@ def log_reader_nan_and_gzip():
     assert math.isnan(b[0]["v_b"][0]) and b[0]["v_b"][1] == -math.inf and b[0]["v_a"][2] == 3
 
 
-@test
-def dump_reader_series_and_local():
+def test_dump_reader_series_and_local():
     d = tmpdir("dump")
     cols = ["id", "type", "x", "y", "z", "radius"]
     for step in (10000, 500, 5000):  # numeric, not lexicographic, order
@@ -521,8 +500,7 @@ def dump_reader_series_and_local():
     assert list(dp.index_of_ids(np.array([5, 3, 9]), np.array([9, 5, 4]))) == [2, 0, -1]
 
 
-@test
-def dump_reader_errors():
+def test_dump_reader_errors():
     d = tmpdir("dumperr")
     p = os.path.join(d, "bad.dump")
     with open(p, "w") as fh:
@@ -546,8 +524,7 @@ def dump_reader_errors():
 # plotting commands
 
 
-@test
-def plot_stress_strain():
+def test_plot_stress_strain():
     d = tmpdir("ss")
     logs = []
     for k, E in enumerate((20e9, 30e9)):
@@ -568,8 +545,7 @@ def plot_stress_strain():
     assert "v_nothing" in r.stderr, r.stderr
 
 
-@test
-def plot_energy():
+def test_plot_energy():
     d = tmpdir("energy")
     e, s = curve_linear_softening(n=200)
     p = os.path.join(d, "log.cleave")
@@ -585,7 +561,6 @@ def plot_energy():
     out = os.path.join(d, "energy2.png")
     run_plot("energy", p2, "-o", out)
     png_ok(out)
-    sys.path.insert(0, TOOLS)
     from cleave_post import plots
     series = plots.energy_columns(lf.thermo(p2, ["v_strain"]))
     assert len(series) == 2 and "ebond + econtact" in series[0][0], [x[0] for x in series]
@@ -593,8 +568,7 @@ def plot_energy():
     run_plot("energy", os.path.join(d, "log2"), "-x", "v_none", "-o", out, expect=1)
 
 
-@test
-def plot_cracks_forces_displacement():
+def test_plot_cracks_forces_displacement():
     d = tmpdir("maps")
     k = write_specimen_files(d)
     out = os.path.join(d, "cracks.png")
@@ -628,8 +602,7 @@ def plot_cracks_forces_displacement():
     run_plot("displacement", os.path.join(d, "dump.ucs.0"), "-o", out, expect=1)  # no reference
 
 
-@test
-def contact_segments_geometry():
+def test_contact_segments_geometry():
     from cleave_post import plots
     p = dp.Frame(0, "atoms", ["id", "x", "y", "radius"], np.array([[1, 0, 0, 1.0], [2, 2, 0, 1.0]]),
                  np.zeros((3, 2)), ("ff",) * 3)
@@ -671,8 +644,7 @@ def write_sweep_inputs(d):
     return res, paper, lab
 
 
-@test
-def plot_sweep():
+def test_plot_sweep():
     from cleave_post import sweep
     d = tmpdir("sweep")
     res, paper, lab = write_sweep_inputs(d)
@@ -699,8 +671,7 @@ def plot_sweep():
     png_ok(os.path.join(d, "bare_kd.png"))
 
 
-@test
-def observables_command():
+def test_observables_command():
     d = tmpdir("obs")
     e, s, k = curve_concave(n=400)
     p = os.path.join(d, "log.cleave")
@@ -720,8 +691,7 @@ def observables_command():
     close(float(row[3]), k["Ej"] * 1e-9, 0.01, "csv E_GPa")
 
 
-@test
-def help_lists_commands():
+def test_help_lists_commands():
     r = run_plot("-h")
     for c in ("stress-strain", "cracks", "forces", "displacement", "energy", "sweep", "observables"):
         assert c in r.stdout, c
@@ -732,10 +702,9 @@ def help_lists_commands():
 # real cleave output
 
 
-def cleave_help():
-    if not CLEAVE or not os.path.exists(CLEAVE):
-        raise Skip("no cleave binary given")
-    r = subprocess.run([CLEAVE, "-h"], capture_output=True, text=True, timeout=60)
+def cleave_help(cleave):
+    r = subprocess.run([cleave, "-h"], capture_output=True, text=True, timeout=60)
+    assert r.returncode == 0, r.stderr
     return r.stdout
 
 
@@ -755,9 +724,8 @@ def styles_of(help_text, kind):
     return names
 
 
-@test
-def real_log_from_cleave():
-    cleave_help()
+def test_real_log_from_cleave(cleave):
+    cleave_help(cleave)
     d = tmpdir("real_log")
     deck = os.path.join(d, "in.log")
     with open(deck, "w") as f:
@@ -767,10 +735,9 @@ def real_log_from_cleave():
                 "variable s equal step*2.0\nthermo 10\nthermo_style custom step time v_s atoms ke nbond\n"
                 "timestep 1e-7\nrun 50\nprint \"between runs\"\nrun 30\n")
     log = os.path.join(d, "log.cleave")
-    r = subprocess.run([CLEAVE, "-in", deck, "-log", log, "-screen", "none"], capture_output=True, text=True,
+    r = subprocess.run([cleave, "-in", deck, "-log", log, "-screen", "none"], capture_output=True, text=True,
                        timeout=120, cwd=d)
-    if r.returncode != 0:
-        raise Skip(f"cleave could not run the style-free deck: {r.stderr.strip()[-300:]}")
+    assert r.returncode == 0, f"cleave could not run the style-free deck: {r.stderr.strip()[-300:]}"
     b = lf.read_log(log)
     assert len(b) == 2, b
     assert b[0].columns[0] == "Step" and "v_s" in b[0].columns, b[0].columns
@@ -808,27 +775,25 @@ run          {steps}
 """
 
 
-def run_deck(d, deck, name):
+def run_deck(cleave, d, deck, name):
     with open(os.path.join(d, name), "w") as f:
         f.write(deck)
     log = os.path.join(d, "log." + name)
-    r = subprocess.run([CLEAVE, "-in", name, "-log", log, "-screen", "none"], capture_output=True, text=True,
+    r = subprocess.run([cleave, "-in", name, "-log", log, "-screen", "none"], capture_output=True, text=True,
                        timeout=600, cwd=d)
     return r, log
 
 
-@test
-def real_compression_run():
-    h = cleave_help()
-    need = {"contact": {"linear"}, "bond": {"parallel"}, "fix": {"wall_move", "nve/sphere"}}
+def test_real_compression_run(cleave):
+    h = cleave_help(cleave)
+    need = {"contact": {"linear"}, "bond": {"parallel"}, "fix": {"wall_move", "nve/sphere"}, "dump": {"custom"}}
     missing = [f"{k} {n}" for k, names in need.items() for n in sorted(names) if n not in styles_of(h, k)]
-    if missing:
-        raise Skip("cleave lacks the styles of the compression deck: " + ", ".join(missing))
+    assert not missing, "cleave lacks the styles of the compression deck: " + ", ".join(missing)
     d = tmpdir("real_ucs")
     dumps = styles_of(h, "dump")
     energy = "ebound estrain ekin eslip edamp ebroken"
-    custom = "dump d all custom 4000 dump.ucs.* id type x y z radius vx vy fx fy" if "custom" in dumps else ""
-    r, log = run_deck(d, UCS_DECK.format(energy=energy, dumps=custom, steps=16000), "in.ucs")
+    custom = "dump d all custom 4000 dump.ucs.* id type x y z radius vx vy fx fy"
+    r, log = run_deck(cleave, d, UCS_DECK.format(energy=energy, dumps=custom, steps=16000), "in.ucs")
     assert r.returncode == 0, f"tiny compression deck (the README's deck, smaller) failed:\n{r.stderr[-2000:]}"
     t = lf.thermo(log, ["v_strain", "v_stress"])
     assert len(t["v_stress"]) > 10 and np.nanmax(t["v_stress"]) > 0, t["v_stress"]
@@ -839,62 +804,20 @@ def real_compression_run():
         out = os.path.join(d, cmd + ".png")
         run_plot(cmd, log, *extra, "-o", out)
         png_ok(out)
-    part = []
-    if custom:
-        out = os.path.join(d, "displacement.png")
-        run_plot("displacement", os.path.join(d, "dump.ucs.*"), "-o", out)
-        png_ok(out)
-        part = ["--particles", os.path.join(d, "dump.ucs.*")]
-    else:
-        print("  SKIP displacement on real output: no 'custom' dump style")
-    # Local dumps (`dump ID GROUP local N FILE cracks|contacts|bonds`, or a style of that name): a deck line
-    # the binary refuses is a SKIP, not a failure, as the syntax is the style's own.
+    out = os.path.join(d, "displacement.png")
+    run_plot("displacement", os.path.join(d, "dump.ucs.*"), "-o", out)
+    png_ok(out)
+    part = ["--particles", os.path.join(d, "dump.ucs.*")]
+    # Local dumps (`dump ID GROUP local N FILE cracks|contacts|bonds`, or a style of that name).
     for kind, cmd in (("cracks", "cracks"), ("contacts", "forces")):
         if "local" in dumps:
             line = f"dump loc all local 4000 {kind}.dump {kind}"
-        elif kind in dumps:
-            line = f"dump loc all {kind} 4000 {kind}.dump"
         else:
-            print(f"  SKIP {cmd} on real output: no local dump style")
-            continue
-        r, _ = run_deck(d, UCS_DECK.format(energy="", dumps=f"{custom}\n{line}", steps=16000), f"in.{kind}")
-        if r.returncode != 0:
-            print(f"  SKIP {cmd} on real output: the deck line '{line}' was refused: "
-                  f"{r.stderr.strip().splitlines()[-1] if r.stderr.strip() else r.returncode}")
-            continue
+            assert kind in dumps, f"cleave has no local dump style for {cmd} (dump styles: {sorted(dumps)})"
+            line = f"dump loc all {kind} 4000 {kind}.dump"
+        r, _ = run_deck(cleave, d, UCS_DECK.format(energy="", dumps=f"{custom}\n{line}", steps=16000), f"in.{kind}")
+        assert r.returncode == 0, (f"{cmd} on real output: the deck line '{line}' was refused: "
+                                   f"{r.stderr.strip().splitlines()[-1] if r.stderr.strip() else r.returncode}")
         out = os.path.join(d, cmd + ".png")
         run_plot(cmd, os.path.join(d, f"{kind}.dump"), *part, "-o", out)
         png_ok(out)
-
-
-# ----------------------------------------------------------------------------------------------------------
-
-
-def main():
-    global CLEAVE, TMP
-    CLEAVE = os.path.abspath(sys.argv[1]) if len(sys.argv) > 1 else None
-    keep = os.environ.get("CLEAVE_KEEP_TEST_OUTPUT")
-    TMP = keep or tempfile.mkdtemp(prefix="cleave_tools_")
-    os.makedirs(TMP, exist_ok=True)
-    passed, failed, skipped = 0, [], 0
-    for fn in TESTS:
-        try:
-            fn()
-        except Skip as s:
-            skipped += 1
-            print(f"SKIP {fn.__name__}: {s}")
-            continue
-        except Exception:  # noqa: BLE001 - report every failure, keep going
-            failed.append(fn.__name__)
-            print(f"FAIL {fn.__name__}\n{traceback.format_exc()}")
-            continue
-        passed += 1
-        print(f"PASS {fn.__name__}")
-    if not keep:
-        shutil.rmtree(TMP, ignore_errors=True)
-    print(f"{passed} passed, {len(failed)} failed" + (f", {skipped} skipped" if skipped else ""))
-    return 1 if failed else 0
-
-
-if __name__ == "__main__":
-    sys.exit(main())
