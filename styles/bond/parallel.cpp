@@ -33,6 +33,7 @@
 #include <fmt/format.h>
 
 #include "bond/bond_util.hpp"
+#include "bond/parallel_law.hpp"
 #include "core/chunks.hpp"
 #include "core/simd.hpp"
 
@@ -40,6 +41,7 @@ namespace cleave {
 namespace {
 
 using namespace bondk;
+using namespace pbond;
 
 class BondParallel : public BondStyle {
  public:
@@ -174,20 +176,19 @@ class BondParallel : public BondStyle {
     // applies the stored loads again without moving them.
     bool update = sim.step != last_step_;
     last_step_ = sim.step;
-    if (sim.domain.dimension == 2) kernel<2>(sim, update);
-    else kernel<3>(sim, update);
+    kernel(sim, update);
   }
 
   void stiffness(const Simulation& sim, size_t k, double& kn, double& krot) const override {
     if (sim.bonds.broken[k]) { kn = krot = 0; return; }
-    const double* s = sim.bonds.st(k);
-    kn = s[KN] * s[AREA];
-    krot = s[KN] * s[INER];
+    const Springs<double> sp = slot_springs(sim.bonds.st(k), dim_);
+    kn = sp.ka;
+    krot = sp.kb;
   }
 
   double energy(const Simulation& sim, size_t k) const override {
     if (sim.bonds.broken[k]) return 0.0;
-    return strain_energy(sim.bonds.st(k), dim_);
+    return slot_energy(sim.bonds.st(k), dim_);
   }
 
  private:
@@ -200,216 +201,79 @@ class BondParallel : public BondStyle {
     for (int q : {FN, FSX, FSY, MBZ}) s[q] = 0;
     if (dim == 3) for (int q : {FSZ, MBX, MBY, MT}) s[q] = 0;
   }
-  static double strain_energy(const double* s, int dim) {
-    double ka = s[KN] * s[AREA], ksa = s[KS] * s[AREA], kb = s[KN] * s[INER];
-    double fs2 = s[FSX] * s[FSX] + s[FSY] * s[FSY];
-    double mb2 = s[MBZ] * s[MBZ];
-    double kt = 0, mt = 0;
-    if (dim == 3) {
-      fs2 += s[FSZ] * s[FSZ];
-      mb2 += s[MBX] * s[MBX] + s[MBY] * s[MBY];
-      kt = s[KS] * s[POLAR];
-      mt = s[MT];
-    }
-    double e = 0.5 * (s[FN] * s[FN] / ka + fs2 / ksa + mb2 / kb);
-    if (kt > 0) e += 0.5 * mt * mt / kt;
-    return e;
+  static Springs<double> slot_springs(const double* s, int dim) {
+    return springs(s[KN], s[KS], s[AREA], s[INER], dim == 3 ? s[POLAR] : 0.0);
+  }
+  // The strain energy of the loads a bond's state holds.
+  static double slot_energy(const double* s, int dim) {
+    const Springs<double> k = slot_springs(s, dim);
+    const double fs2 = s[FSX] * s[FSX] + s[FSY] * s[FSY], mb2 = s[MBZ] * s[MBZ];
+    if (dim == 2) return strain_energy<false>(s[FN], fs2, mb2, 0.0, k);
+    return strain_energy<true>(s[FN], fs2 + s[FSZ] * s[FSZ], mb2 + (s[MBX] * s[MBX] + s[MBY] * s[MBY]), s[MT], k);
   }
 
-  // Writes bond k's force on b and the torques into the bond force buffer (BondStore::fbuf).
-  template <int D>
-  static void put(double* f, const Pair& ps, V3 F, V3 M) {
-    if constexpr (D == 2) {
-      f[0] = F.x; f[1] = F.y;
-      f[2] = -(ps.ra.x * F.y - ps.ra.y * F.x) - M.z;  // torque on a: ra x (-F) - M
-      f[3] = (ps.rb.x * F.y - ps.rb.y * F.x) + M.z;   // torque on b: rb x F + M
-    } else {
-      V3 ta = cross(ps.ra, -F) - M, tb = cross(ps.rb, F) + M;
-      store3(f, F); store3(f + 3, ta); store3(f + 6, tb);
-    }
+  // Writes a 3D bond's force on b and the torques into the bond force buffer (BondStore::fbuf).
+  static void put_3d(double* f, const Pair& ps, V3 F, V3 M) {
+    const V3 ta = cross(ps.ra, -F) - M, tb = cross(ps.rb, F) + M;
+    store3(f, F); store3(f + 3, ta); store3(f + 6, tb);
   }
 
-  // One bond: update its loads (when dt != 0), test its strength, and either record the failure
-  // mode (fail, with the released energy in e) or write its forces (and, when tallying, its energy).
-  template <int D>
-  void bond_one(const Simulation& sim, size_t k, double dt, double* s, double* f, char& fail, double& e) const {
+  // One 3D bond: update its loads (when dt != 0), test its strength, and either record the failure
+  // mode (fail, with the released energy in e) or write its forces (and its stored energy in e).
+  void bond_3d(const Simulation& sim, size_t k, double dt, double* s, double* f, char& fail, double& e) const {
     const auto& B = sim.bonds;
-    const int a = B.ia[k], b = B.ib[k];
-    Pair ps = pair_state(sim, a, b, D, 0.5 * dt);
+    const Pair ps = pair_state(sim, B.ia[k], B.ib[k], 3, 0.5 * dt);
     const V3 n = ps.n;
+    const Springs<double> kk = slot_springs(s, 3);
+    const double vn = dot(ps.vrel, ps.nm);
     if (s[APERT] > 0) {  // an open microcrack: compression only, once closed
-      if (dt != 0) s[UN] += dt * dot(ps.vrel, ps.nm);
-      double Fc = s[KN] * s[AREA] * std::min(0.0, s[UN] + s[APERT]);
+      if (dt != 0) s[UN] += dt * vn;
+      const double Fc = kk.ka * std::min(0.0, s[UN] + s[APERT]);
       s[FN] = Fc;
-      set_normal(s, n, D);
-      e = 0.5 * Fc * Fc / (s[KN] * s[AREA]);
-      put<D>(f, ps, (-Fc) * n, V3{});
+      set_normal(s, n, 3);
+      e = strain_energy<true>(Fc, 0.0, 0.0, 0.0, kk);
+      put_3d(f, ps, (-Fc) * n, V3{});
       return;
     }
     double Fn = s[FN], Mt = s[MT];
     V3 Fs{s[FSX], s[FSY], s[FSZ]}, Mb{s[MBX], s[MBY], s[MBZ]};
     if (dt != 0) {
       const V3 nm = ps.nm;
-      V3 du = dt * ps.vrel;
-      double dun = dot(du, nm);
-      V3 dth = dt * (ps.wb - ps.wa);
-      if constexpr (D == 2) {
-        // In the plane the frame rotation is exact on the shear magnitude along the tangent
-        // t = z x n: carry fs = Fs . t0 over to the new tangent, then add the increment.
-        V3 n0{s[NX], s[NY], s[NZ]};
-        if (n0.x == 0 && n0.y == 0) n0 = n;
-        const double fs0 = n0.x * Fs.y - n0.y * Fs.x;  // Fs . (z x n0)
-        V3 t{-n.y, n.x, 0};
-        V3 Fr = (n0.x * n.x + n0.y * n.y > -0.5) ? fs0 * t : Fs;  // a > 120 degree flip is no rotation
-        const double ksa = s[KS] * s[AREA];
-        V3 inc{du.x - dun * nm.x, du.y - dun * nm.y, 0};
-        double fs = dot(Fr, t) - ksa * dot(inc, t);
-        Fs = fs * t;
-        Fn += (s[KN] * s[AREA]) * dun;
-        Mb = V3{0, 0, Mb.z - (s[KN] * s[INER]) * dth.z};
-      } else {
-        V3 n0{s[NX], s[NY], s[NZ]};
-        if (dot(n0, n0) == 0) n0 = n;
-        // Carry the loads with the bond frame (tilt n0 -> n, spin about the axis), then add the
-        // increments of this step, split along the mid-step normal.
-        double spin = 0.5 * dot(ps.wa + ps.wb, nm) * dt;
-        FrameRotation rot(n0, n, spin);
-        Fs = rot.apply(Fs);
-        Mb = rot.apply(Mb);
-        Fn += (s[KN] * s[AREA]) * dun;
-        Fs = tangential(Fs - (s[KS] * s[AREA]) * (du - dun * nm), n);
-        double dtt = dot(dth, nm);
-        Mb = tangential(Mb - (s[KN] * s[INER]) * (dth - dtt * nm), n);
-        Mt -= s[KS] * s[POLAR] * dtt;
-      }
+      const V3 du = dt * ps.vrel;
+      const double dun = dot(du, nm);
+      const V3 dth = dt * (ps.wb - ps.wa);
+      V3 n0{s[NX], s[NY], s[NZ]};
+      if (dot(n0, n0) == 0) n0 = n;
+      // Carry the loads with the bond frame (tilt n0 -> n, spin about the axis), then add the
+      // increments of this step, split along the mid-step normal.
+      const FrameRotation rot(n0, n, 0.5 * dot(ps.wa + ps.wb, nm) * dt);
+      Fn = spring(Fn, kk.ka, -dun);
+      Fs = tangential(spring(rot.apply(Fs), kk.ksa, du - dun * nm), n);
+      const double dtt = dot(dth, nm);
+      Mb = tangential(spring(rot.apply(Mb), kk.kb, dth - dtt * nm), n);
+      Mt = spring(Mt, kk.kt, dtt);
     }
-    if constexpr (D == 2) { Fs.z = 0; Mb.x = Mb.y = 0; Mt = 0; }
     s[FN] = Fn; s[MT] = Mt;
     s[FSX] = Fs.x; s[FSY] = Fs.y; s[FSZ] = Fs.z;
     s[MBX] = Mb.x; s[MBY] = Mb.y; s[MBZ] = Mb.z;
-    set_normal(s, n, D);
-
-    // Strength: tension first (sigma at the periphery), then shear (Coulomb when tan_phi > 0).
-    const double R = s[RAD], A = s[AREA];
-    const double sig_n = Fn / A;
-    const double sigma = sig_n + beta_ * norm(Mb) * R / s[INER];
-    double tau = norm(Fs) / A;
-    if (D == 3) tau += beta_ * std::abs(Mt) * R / s[POLAR];
-    double gain = 1.0;
-    if (rate_c_ > 0 && dt != 0) {
-      double rate = std::abs(dot(ps.vrel, ps.nm)) / s[LEN];
-      if (rate > rate_ref_) gain = 1.0 + rate_c_ * std::log(rate / rate_ref_);
-    }
-    int mode = 0;
-    if (sigma >= gain * s[SIGC]) mode = static_cast<int>(CrackMode::Tensile);
-    else if (tau >= gain * s[TAUC] - sig_n * tan_phi_) mode = static_cast<int>(CrackMode::Shear);
-    if (mode) {
-      e = strain_energy(s, D);
-      fail = static_cast<char>(mode);
-      clear_loads(s, D);
+    set_normal(s, n, 3);
+    const double gain = rate_c_ > 0 && dt != 0 ? rate_gain(vn, s[LEN], rate_c_, rate_ref_) : 1.0;
+    const auto t = strength<true>(Fn, norm(Mb), norm(Fs), std::abs(Mt), Section<double>{s[AREA], s[INER], s[POLAR], s[RAD]},
+                                  s[SIGC], s[TAUC], gain, beta_, tan_phi_);
+    e = slot_energy(s, 3);
+    if (t.ten || t.shr) {
+      fail = static_cast<char>(t.ten ? CrackMode::Tensile : CrackMode::Shear);
+      clear_loads(s, 3);
       return;
     }
-    e = strain_energy(s, D);
-    put<D>(f, ps, (-Fn) * n + Fs, Mb + Mt * n);
+    put_3d(f, ps, (-Fn) * n + Fs, Mb + Mt * n);
   }
 
-  // The 2D bond, written out for the plane (the hot loop of a PFC2D-style model): the same law as
-  // bond_one<2> with the geometry of pair_state() reduced to scalars. With ra = la n and
-  // rb = (la - d) n the arms are along n, so the torque of F = -Fn n + fs t about either centre is its
-  // arm length times fs (n x t = z).
-  struct Plane {
-    const double *x, *y, *vx, *vy, *wz, *r;
-    const int *ia, *ib;
-    bool perx, pery;
-    const Domain* dom;
-  };
-  // Returns the failure mode (0: intact; CrackMode otherwise).
-  int bond_2d(const Plane& P, size_t k, double dt, double* s, double* f, double& e, bool tally) const {
-    const int a = P.ia[k], b = P.ib[k];
-    double dx = P.x[b] - P.x[a], dy = P.y[b] - P.y[a];
-    if (P.perx) dx = P.dom->min_image(0, dx);
-    if (P.pery) dy = P.dom->min_image(1, dy);
-    const double Ra = P.r[a], Rb = P.r[b];
-    const double dist = std::sqrt(dx * dx + dy * dy);
-    // Mid-step geometry and the relative velocity of the contact points (bond_util.hpp).
-    const double dvx = P.vx[b] - P.vx[a], dvy = P.vy[b] - P.vy[a];
-    const double hd = 0.5 * dt;
-    const double mx = dx - hd * dvx, my = dy - hd * dvy;
-    const double lm = std::sqrt(mx * mx + my * my);
-    double nx = 1, ny = 0;
-    if (dist > 0) { const double inv = 1.0 / dist; nx = dx * inv; ny = dy * inv; }
-    const double la = 0.5 * (Ra - Rb + dist);  // ra = la n, rb = (la - dist) n
-    double nmx = nx, nmy = ny;
-    if (lm > 0) { const double inv = 1.0 / lm; nmx = mx * inv; nmy = my * inv; }
-    const double lam = 0.5 * (Ra - Rb + lm);
-    const double W = P.wz[b] * (lam - lm) - P.wz[a] * lam;  // w_b x rb_m - w_a x ra_m = W (z x n_m)
-    const double vrx = dvx - W * nmy, vry = dvy + W * nmx;
-    const double vrn = vrx * nmx + vry * nmy;
-    const double ka = s[KN] * s[AREA];
-
-    if (s[APERT] > 0) {  // an open microcrack: compression only, once closed
-      if (dt != 0) s[UN] += dt * vrn;
-      const double Fc = ka * std::min(0.0, s[UN] + s[APERT]);
-      s[FN] = Fc;
-      s[NX] = nx; s[NY] = ny;
-      e = 0.5 * Fc * Fc / ka;
-      f[0] = -Fc * nx; f[1] = -Fc * ny; f[2] = 0; f[3] = 0;
-      return 0;
-    }
-    double Fn = s[FN], Mz = s[MBZ];
-    double Fsx = s[FSX], Fsy = s[FSY];
-    double fs_step = 0;
-    const double tx = -ny, ty = nx;
-    if (dt != 0) {
-      double n0x = s[NX], n0y = s[NY];
-      if (n0x == 0 && n0y == 0) { n0x = nx; n0y = ny; }
-      // Carry fs = Fs . (z x n0) over to the new tangent (a > 120 degree flip is no rotation).
-      const double fs0 = (n0x * nx + n0y * ny > -0.5) ? n0x * Fsy - n0y * Fsx : Fsx * tx + Fsy * ty;
-      const double dun = dt * vrn;
-      const double inc_t = dt * (vrx * tx + vry * ty) - dun * (nmx * tx + nmy * ty);
-      const double fs = fs0 - s[KS] * s[AREA] * inc_t;
-      Fsx = fs * tx; Fsy = fs * ty;
-      fs_step = fs;
-      Fn += ka * dun;
-      Mz -= s[KN] * s[INER] * dt * (P.wz[b] - P.wz[a]);
-    }
-    s[FN] = Fn; s[FSX] = Fsx; s[FSY] = Fsy; s[MBZ] = Mz;  // (the 3D slots stay 0 in 2D)
-    s[NX] = nx; s[NY] = ny;
-
-    // As in block_2d: the strength tests multiplied through by A and I (no division), |Fs| = |fs|
-    // after a step.
-    const double A = s[AREA], I = s[INER];
-    const double fs_abs = dt != 0 ? std::abs(fs_step) : std::sqrt(Fsx * Fsx + Fsy * Fsy);
-    double gain = 1.0;
-    if (rate_c_ > 0 && dt != 0) {
-      const double rate = std::abs(vrn) / s[LEN];
-      if (rate > rate_ref_) gain = 1.0 + rate_c_ * std::log(rate / rate_ref_);
-    }
-    int mode = 0;
-    if (Fn * I + beta_ * std::abs(Mz) * s[RAD] * A >= gain * s[SIGC] * A * I) mode = static_cast<int>(CrackMode::Tensile);
-    else if (fs_abs >= gain * s[TAUC] * A - Fn * tan_phi_) mode = static_cast<int>(CrackMode::Shear);
-    if (mode) [[unlikely]] {
-      e = strain_energy(s, 2);
-      clear_loads(s, 2);
-      f[0] = f[1] = f[2] = f[3] = 0;
-      return mode;
-    }
-    if (tally) e = strain_energy(s, 2);
-    const double Fx = -Fn * nx + Fsx, Fy = -Fn * ny + Fsy;
-    const double fs_t = Fsx * tx + Fsy * ty;  // torque of F about a centre: arm along n times fs
-    f[0] = Fx; f[1] = Fy;
-    f[2] = -la * fs_t - Mz;         // on a: ra x (-F) - M
-    f[3] = (la - dist) * fs_t + Mz;  // on b: rb x F + M
-    return 0;
-  }
-
-  // The same 2D law over a block of bonds, W bonds at a time (core/simd.hpp; kBondLanes: two lanes in
+  // The 2D bond over a block of bonds, W bonds at a time (core/simd.hpp; kBondLanes: two lanes in
   // the portable SSE2 and the AVX2 builds, eight with AVX-512; the remainder one at a time, with the
-  // same bits).
-  // Everything is computed for every bond and selected, nothing branches: open microcracks, broken
-  // bonds and failures are masks. A failed bond gets its mode in fail[k] and keeps its loads in the
-  // state; kernel() then takes its strain energy and clears it (rare, scalar). Not for periodic
-  // x or y (minimum image) or the rate effect (a logarithm): those take bond_2d().
+  // same bits). Everything is computed for every bond and selected, nothing branches: open
+  // microcracks, broken bonds and failures are masks. A failed bond gets its mode in fail[k] and
+  // keeps its loads in the state; kernel_2d() then takes its strain energy and clears it (rare).
   struct Block2D {
     const double* __restrict x;
     const double* __restrict y;
@@ -429,14 +293,65 @@ class BondParallel : public BondStyle {
     double* tz;
     const int* xslot;
     double* xbuf;
+    const Domain* dom;
+    bool wrap;               // x or y periodic: separations by minimum image
+    double beta, tan_phi;
+    double rate_c, rate_ref;  // the rate effect, when rate_c > 0
   };
+
+  // W bonds' geometry and relative motion at mid-step (pair_state() of bond_util.hpp reduced to the
+  // plane). With ra = la n and rb = (la - dist) n the arms lie along n, so the torque of
+  // F = -Fn n + fs t about either centre is its arm length times fs (n x t = z).
+  template <int W>
+  struct Plane {
+    simd::Vd<W> nx, ny, nmx, nmy, dist, la, vrx, vry, vrn, wa, wb;
+    simd::Vm<W> pos, posm;  // dist > 0, and the mid-step distance lm > 0
+  };
+  template <int W, bool General>
+  static Plane<W> plane(const Block2D& B, const int* ia, const int* ib, double hd) {
+    using namespace simd;
+    using D = Vd<W>;
+    Plane<W> g;
+    D dx = gather<W>(B.x, ib) - gather<W>(B.x, ia), dy = gather<W>(B.y, ib) - gather<W>(B.y, ia);
+    if (B.wrap)
+      for (int l = 0; l < W; ++l) {
+        dx[l] = B.dom->min_image(0, dx[l]);
+        dy[l] = B.dom->min_image(1, dy[l]);
+      }
+    const D Ra = gather<W>(B.r, ia), Rb = gather<W>(B.r, ib);
+    g.dist = simd::sqrt<W>(dx * dx + dy * dy);
+    const D dvx = gather<W>(B.vx, ib) - gather<W>(B.vx, ia), dvy = gather<W>(B.vy, ib) - gather<W>(B.vy, ia);
+    const D mx = dx - hd * dvx, my = dy - hd * dvy;
+    const D lm = simd::sqrt<W>(mx * mx + my * my);
+    // (1/dist is its own division, so that the set-up evaluation of a restarted run, where
+    // lm = dist, finds the very same normal.)
+    const D inv = 1.0 / g.dist, invm = 1.0 / lm;
+    g.pos = g.dist > 0.0;
+    g.posm = lm > 0.0;
+    g.nx = dx * inv;
+    g.ny = dy * inv;
+    if constexpr (General) { g.nx = sel<W>(g.pos, g.nx, 1.0); g.ny = keep<W>(g.pos, g.ny); }
+    g.la = 0.5 * (Ra - Rb + g.dist);
+    g.nmx = mx * invm;
+    g.nmy = my * invm;
+    if constexpr (General) { g.nmx = sel<W>(g.posm, g.nmx, g.nx); g.nmy = sel<W>(g.posm, g.nmy, g.ny); }
+    const D lam = 0.5 * (Ra - Rb + lm);
+    g.wa = gather<W>(B.wz, ia);
+    g.wb = gather<W>(B.wz, ib);
+    const D Wr = g.wb * (lam - lm) - g.wa * lam;  // w_b x rb_m - w_a x ra_m = Wr (z x n_m)
+    g.vrx = dvx - Wr * g.nmy;
+    g.vry = dvy + Wr * g.nmx;
+    g.vrn = g.vrx * g.nmx + g.vry * g.nmy;
+    return g;
+  }
+
   // Bonds k .. k + W - 1; returns how many of them failed. General = false is the common case: a step
   // (dt != 0), particles apart (dist, lm > 0), a bond with a stored normal that turned by less than
   // 120 degrees. There the rare alternatives are not computed; when a lane is not common, nothing
   // has been stored yet and the general form (every alternative, selected lane by lane) redoes the
   // group: the same bits either way.
   template <int W, bool Tally, bool Cracks, bool General = false>
-  static int lanes_2d(const Block2D& B, size_t k, double dt, double beta, double tan_phi) {
+  static int lanes_2d(const Block2D& B, size_t k, double dt) {
     using namespace simd;
     using D = Vd<W>;
     using M = Vm<W>;
@@ -446,40 +361,23 @@ class BondParallel : public BondStyle {
     auto P = [sb](int slot, D v) { put_strided<W>(sb + slot, NSLOT2, v); };
     const int* ia = B.ia + k;
     const int* ib = B.ib + k;
-    const double hd = 0.5 * dt;
     const M upd = mask<W>(dt != 0);
-    const D dx = gather<W>(B.x, ib) - gather<W>(B.x, ia), dy = gather<W>(B.y, ib) - gather<W>(B.y, ia);
-    const D Ra = gather<W>(B.r, ia), Rb = gather<W>(B.r, ib);
-    const D dist = simd::sqrt<W>(dx * dx + dy * dy);
-    const D dvx = gather<W>(B.vx, ib) - gather<W>(B.vx, ia), dvy = gather<W>(B.vy, ib) - gather<W>(B.vy, ia);
-    const D mx = dx - hd * dvx, my = dy - hd * dvy;
-    const D lm = simd::sqrt<W>(mx * mx + my * my);
-    // (1/dist is its own division, so that the set-up evaluation of a restarted run, where
-    // lm = dist, finds the very same normal.)
-    const D inv = 1.0 / dist, invm = 1.0 / lm;
-    const M pos = dist > 0.0, posm = lm > 0.0;
-    D nx = dx * inv, ny = dy * inv;
-    if constexpr (General) { nx = sel<W>(pos, nx, 1.0); ny = keep<W>(pos, ny); }
-    const D la = 0.5 * (Ra - Rb + dist);
-    D nmx = mx * invm, nmy = my * invm;
-    if constexpr (General) { nmx = sel<W>(posm, nmx, nx); nmy = sel<W>(posm, nmy, ny); }
-    const D lam = 0.5 * (Ra - Rb + lm);
-    const D wa = gather<W>(B.wz, ia), wb = gather<W>(B.wz, ib);
-    const D Wr = wb * (lam - lm) - wa * lam;
-    const D vrx = dvx - Wr * nmy, vry = dvy + Wr * nmx;
-    const D vrn = vrx * nmx + vry * nmy;
-    const D kn = F(KN), A = F(AREA), ka = kn * A;
+    const Plane<W> g = plane<W, General>(B, ia, ib, 0.5 * dt);
+    const D nx = g.nx, ny = g.ny;
+    const D A = F(AREA), I = F(INER);
+    const Springs<D> kk = springs<D>(F(KN), F(KS), A, I);
     // (Without microcracks in the store, open is false in every lane and its terms fold away.)
     const D apert = Cracks ? F(APERT) : broadcast<W>(0.0);
     const M open = Cracks ? apert > 0.0 : mask<W>(false);
     const M gone = simd::none<W>(B.broken + k) ? mask<W>(false) : flags<W>(B.broken + k);
 
     // an open microcrack: compression only, once closed
-    const D un = Cracks ? F(UN) + keep<W>(open & ~gone & upd, dt * vrn) : broadcast<W>(0.0);
+    const D un = Cracks ? F(UN) + keep<W>(open & ~gone & upd, dt * g.vrn) : broadcast<W>(0.0);
     const D gap = un + apert;
-    const D Fc = ka * keep<W>(gap < 0.0, gap);  // std::min(0.0, gap)
+    const D Fc = kk.ka * keep<W>(gap < 0.0, gap);  // std::min(0.0, gap)
 
-    // the parallel bond
+    // the parallel bond: in the plane the frame rotation is exact on the shear magnitude along the
+    // tangent t = z x n: carry fs = Fs . t0 over to the new tangent, then add the increment.
     const D tx = -ny, ty = nx;
     D n0x = F(NX), n0y = F(NY);
     const M fresh = (n0x == 0.0) & (n0y == 0.0);
@@ -491,28 +389,25 @@ class BondParallel : public BondStyle {
     const M turn = n0x * nx + n0y * ny > -0.5;  // (a > 120 degree flip is no rotation)
     D fs0 = n0x * Fsy0 - n0y * Fsx0;
     if constexpr (General) fs0 = sel<W>(turn, fs0, Fsx0 * tx + Fsy0 * ty);
-    else if (dt == 0 || bits<W>(pos & posm & turn & ((n0x != 0.0) | (n0y != 0.0))) != kAll<W>) [[unlikely]]
-      return lanes_2d<W, Tally, Cracks, true>(B, k, dt, beta, tan_phi);
-    const D dun = dt * vrn;
-    const D inc_t = dt * (vrx * tx + vry * ty) - dun * (nmx * tx + nmy * ty);
-    const D fs = fs0 - F(KS) * A * inc_t;
+    else if (dt == 0 || bits<W>(g.pos & g.posm & turn & ((n0x != 0.0) | (n0y != 0.0))) != kAll<W>) [[unlikely]]
+      return lanes_2d<W, Tally, Cracks, true>(B, k, dt);
+    const D dun = dt * g.vrn;
+    const D inc_t = dt * (g.vrx * tx + g.vry * ty) - dun * (g.nmx * tx + g.nmy * ty);
+    const D fs = spring(fs0, kk.ksa, inc_t);
     D Fsx = fs * tx, Fsy = fs * ty;
     if constexpr (General) { Fsx = sel<W>(upd, Fsx, Fsx0); Fsy = sel<W>(upd, Fsy, Fsy0); }
-    const D Fn = F(FN) + ka * dun;
-    const D I = F(INER);
-    const D Mz = F(MBZ) - kn * I * dt * (wb - wa);
+    const D Fn = spring(F(FN), kk.ka, -dun);
+    const D Mz = spring(F(MBZ), kk.kb * dt, g.wb - g.wa);
 
-    // The strength tests multiplied through by A > 0 and I > 0, so that they need no division:
-    //   sigma = Fn/A + beta |Mz| R/I >= sigma_c   <=>  Fn I + beta |Mz| R A >= sigma_c A I
-    //   tau = |Fs|/A >= tau_c - (Fn/A) tan(phi)  <=>  |Fs| >= tau_c A - Fn tan(phi)
     // In a step the shear force is fs t with |t| = 1, so |Fs| = |fs| (the square root only at the
     // set-up evaluation, which keeps the stored force).
     D fs_abs = simd::abs<W>(fs);
     if constexpr (General) fs_abs = sel<W>(upd, fs_abs, simd::sqrt<W>(Fsx0 * Fsx0 + Fsy0 * Fsy0));
-    const M ten = Fn * I + beta * simd::abs<W>(Mz) * F(RAD) * A >= F(SIGC) * A * I,
-            shr = fs_abs >= F(TAUC) * A - Fn * tan_phi;
+    const D gain = B.rate_c > 0 && dt != 0 ? rate_gain<W>(g.vrn, F(LEN), B.rate_c, B.rate_ref) : broadcast<W>(1.0);
+    const auto t = strength<false>(Fn, simd::abs<W>(Mz), fs_abs, D{}, Section<D>{A, I, D{}, F(RAD)}, F(SIGC),
+                                   F(TAUC), gain, B.beta, B.tan_phi);
     const M skip = open | gone;
-    const M brk = ~skip & (ten | shr);  // fails at this step
+    const M brk = ~skip & (t.ten | t.shr);  // fails at this step
     // State: a broken bond's loads stay cleared, an open microcrack carries only its closure force.
     // (A broken bond's normal follows its pair; nothing reads it.)
     if constexpr (Cracks) P(UN, un);
@@ -526,44 +421,42 @@ class BondParallel : public BondStyle {
     const D fs_t = Fsx * tx + Fsy * ty;
     const D Fx = sel<W>(open, -Fc * nx, -Fn * nx + Fsx), Fy = sel<W>(open, -Fc * ny, -Fn * ny + Fsy);
     const D f0 = drop<W>(zero, Fx), f1 = drop<W>(zero, Fy);
-    const D f2 = drop<W>(zero | open, -la * fs_t - Mz), f3 = drop<W>(zero | open, (la - dist) * fs_t + Mz);
+    const D f2 = drop<W>(zero | open, -g.la * fs_t - Mz), f3 = drop<W>(zero | open, (g.la - g.dist) * fs_t + Mz);
     for (int l = 0; l < W; ++l)
       BondStore::scatter_2d(B.fx, B.fy, B.tz, B.xbuf, ia[l], ib[l], B.xslot[k + l], f0[l], f1[l], f2[l], f3[l]);
+    if constexpr (Tally) {  // (an open microcrack's: its closure force in the normal spring alone)
+      const D e = strain_energy<false>(sel<W>(open, Fc, Fn), drop<W>(open, Fsx * Fsx + Fsy * Fsy),
+                                       drop<W>(open, Mz * Mz), D{}, kk);
+      const D eb = drop<W>(zero, e);
+      for (int l = 0; l < W; ++l) B.e[k + l] = eb[l];
+    }
     // Failures are rare: the mode (tension first, then shear; CrackMode 1 tensile, 2 shear) only
     // when a lane fails.
     int nf = 0;
     if (simd::any<W>(brk)) [[unlikely]] {
       for (int l = 0; l < W; ++l) {
-        const int mode = brk[l] ? (ten[l] ? 1 : 2) : 0;
+        const int mode = brk[l] ? (t.ten[l] ? 1 : 2) : 0;
         B.fail[k + l] = static_cast<char>(mode);
         nf += mode != 0;
       }
     } else {
       __builtin_memset(B.fail + k, 0, W);
     }
-    if constexpr (Tally) {
-      const D ksa = F(KS) * A, kb = kn * I;
-      const D e_pb = 0.5 * (Fn * Fn / ka + (Fsx * Fsx + Fsy * Fsy) / ksa + Mz * Mz / kb);
-      const D e_mc = 0.5 * Fc * Fc / ka;
-      const D eb = drop<W>(zero, sel<W>(open, e_mc, e_pb));
-      for (int l = 0; l < W; ++l) B.e[k + l] = eb[l];
-    }
     return nf;
   }
   // The bond kernel's lane count. With AVX2 (four lanes a register) it runs two lanes: on Zen 3 the
   // bond section in four lanes was 9-22 % slower than the portable build's two in three of four paired
-  // rounds, and in two lanes 7-15 % faster (bench/RESULTS.md, session 10). Most of its instructions
-  // are per-lane loads, stores and the scatter, which a 256-bit insert only makes dearer. AVX-512
-  // keeps eight (faster on Zen 5, session 7). Any W gives the same bits.
+  // rounds, and in two lanes 7-15 % faster (bench/RESULTS.md). Most of its instructions are per-lane
+  // loads, stores and the scatter, which a 256-bit insert only makes dearer. AVX-512 keeps eight
+  // (faster on Zen 5). Any W gives the same bits.
   static constexpr int kBondLanes = simd::kLanes == 4 ? 2 : simd::kLanes;
   template <bool Tally, bool Cracks>
-  static double block_2d(const Block2D& B, size_t lo, size_t hi, double dt, double beta, double tan_phi,
-                         int& nfail) {
+  static double block_2d(const Block2D& B, size_t lo, size_t hi, double dt, int& nfail) {
     constexpr int W = kBondLanes;
     int nf = 0;
     size_t k = lo;
-    for (; k + W <= hi; k += W) nf += lanes_2d<W, Tally, Cracks>(B, k, dt, beta, tan_phi);
-    for (; k < hi; ++k) nf += lanes_2d<1, Tally, Cracks>(B, k, dt, beta, tan_phi);
+    for (; k + W <= hi; k += W) nf += lanes_2d<W, Tally, Cracks>(B, k, dt);
+    for (; k < hi; ++k) nf += lanes_2d<1, Tally, Cracks>(B, k, dt);
     nfail = nf;
     // The stored energy is kept per bond and summed in bond order (the same bits for any W).
     double stored = 0;
@@ -574,99 +467,81 @@ class BondParallel : public BondStyle {
 
   // Bonds are independent within a step: the loop runs by ownership chunks (core/chunks.hpp) in
   // fixed blocks, writing per-bond results; the stored energy and the failure count are summed in
-  // block order, failures are then handled. Each block's forces are scattered while it is still in
-  // cache (BondStore::scatter_forces; the same bits for any thread count).
-  template <int D>
-  void kernel(Simulation& sim, bool update) {
+  // block order into sums, failures are then handled by kernel(). Each block's forces are
+  // scattered while it is still in cache (the same bits for any thread count).
+  void kernel_2d(Simulation& sim, const par::Chunks& chunks, double dt, bool update, double* sums) {
     auto& B = sim.bonds;
-    const double dt = update ? sim.dt : 0.0;
+    auto& p = sim.particles;
     const size_t nb = B.size();
-    const par::Chunks chunks(sim.particles.size(), D, sim.chunks);
-    const bool simd2d = D == 2 && !sim.domain.periodic[0] && !sim.domain.periodic[1] && rate_c_ == 0;
-    B.prepare_buffers(D, chunks, !simd2d);  // (the lanes scatter their forces themselves: no fbuf)
-    if (ebuf_.size() != nb) ebuf_.assign(nb, 0.0);
-    const bool tally = sim.energy.tally;
-    constexpr int st = BondStore::fstride(D);
+    B.prepare_buffers(2, chunks, false);  // (the lanes scatter their forces themselves: no fbuf)
+    const auto& dom = sim.domain;
+    const Block2D blk{p.x.data(), p.y.data(), p.vx.data(), p.vy.data(), p.wz.data(), p.radius.data(),
+                      B.ia.data(), B.ib.data(), B.broken.data(), B.state.data(), B.fail.data(), ebuf_.data(),
+                      p.fx.data(), p.fy.data(), p.tz.data(), B.cross_slots(), B.cross_buf(),
+                      &dom, dom.periodic[0] || dom.periodic[1], beta_, tan_phi_, rate_c_, rate_ref_};
+    // Whether any bond is an open microcrack, found again at each run's set-up (bonds may have been
+    // created or read since) and whenever the number of bonds changed.
+    if (!update || nb != open_scanned_) {
+      has_open_ = false;
+      for (size_t k = 0; k < nb && !has_open_; ++k) has_open_ = B.st(k)[APERT] > 0;
+      open_scanned_ = nb;
+    }
+    const bool cracks = has_open_, tally = sim.energy.tally;
+    par::chunk_reduce<2>(chunks, B.chunk_bounds(), scratch_, [&](size_t lo, size_t hi, double* sm) {
+      int nf = 0;
+      sm[0] += tally ? (cracks ? block_2d<true, true>(blk, lo, hi, dt, nf) : block_2d<true, false>(blk, lo, hi, dt, nf))
+                     : (cracks ? block_2d<false, true>(blk, lo, hi, dt, nf) : block_2d<false, false>(blk, lo, hi, dt, nf));
+      sm[1] += nf;  // (block_2d scattered the forces itself)
+    }, [&](int c) { B.add_cross(p, 2, c); }, sums);
+    if (sums[1] > 0)  // the failed bonds' released energy, then their loads are cleared
+      for (size_t k = 0; k < nb; ++k)
+        if (B.fail[k]) {
+          double* st = B.st(k);
+          ebuf_[k] = slot_energy(st, 2);
+          clear_loads(st, 2);
+        }
+  }
+
+  void kernel_3d(Simulation& sim, const par::Chunks& chunks, double dt, double* sums) {
+    auto& B = sim.bonds;
+    B.prepare_buffers(3, chunks);
+    constexpr int st = BondStore::fstride(3);
     double* fb = B.fbuf.data();
     char* fail = B.fail.data();
     const char* broken = B.broken.data();
-    double* eb = ebuf_.data();
-    double sums[2] = {0, 0};  // stored energy (when tallying), failures
-    Particles& parts = sim.particles;
-    auto cross = [&](int c) { B.add_cross(parts, D, c); };
-    if (simd2d) {
-      auto& p = sim.particles;
-      const Block2D blk{p.x.data(), p.y.data(), p.vx.data(), p.vy.data(), p.wz.data(), p.radius.data(),
-                        B.ia.data(), B.ib.data(), broken, B.state.data(), fail, eb,
-                        p.fx.data(), p.fy.data(), p.tz.data(), B.cross_slots(), B.cross_buf()};
-      const double beta = beta_;
-      // Whether any bond is an open microcrack, found again at each run's set-up (bonds may have been
-      // created or read since) and whenever the number of bonds changed.
-      if (!update || nb != open_scanned_) {
-        has_open_ = false;
-        for (size_t k = 0; k < nb && !has_open_; ++k) has_open_ = B.st(k)[APERT] > 0;
-        open_scanned_ = nb;
+    const bool tally = sim.energy.tally;
+    par::chunk_reduce<2>(chunks, B.chunk_bounds(), scratch_, [&](size_t lo, size_t hi, double* sm) {
+      for (size_t k = lo; k < hi; ++k) {
+        double* f = fb + k * st;
+        fail[k] = 0;
+        if (broken[k]) { for (int c = 0; c < st; ++c) f[c] = 0; continue; }
+        double e = 0;
+        bond_3d(sim, k, dt, B.st(k), f, fail[k], e);
+        if (fail[k]) {
+          for (int c = 0; c < st; ++c) f[c] = 0;
+          ebuf_[k] = e;
+          sm[1] += 1;
+        } else if (tally) {
+          sm[0] += e;
+        }
       }
-      const bool cracks = has_open_;
-      par::chunk_reduce<2>(chunks, B.chunk_bounds(), scratch_, [&](size_t lo, size_t hi, double* sm) {
-        int nf = 0;
-        sm[0] += tally ? (cracks ? block_2d<true, true>(blk, lo, hi, dt, beta, tan_phi_, nf)
-                                 : block_2d<true, false>(blk, lo, hi, dt, beta, tan_phi_, nf))
-                       : (cracks ? block_2d<false, true>(blk, lo, hi, dt, beta, tan_phi_, nf)
-                                 : block_2d<false, false>(blk, lo, hi, dt, beta, tan_phi_, nf));
-        sm[1] += nf;  // (block_2d scattered the forces itself)
-      }, cross, sums);
-      if (sums[1] > 0)  // the failed bonds' released energy, then their loads are cleared
-        for (size_t k = 0; k < nb; ++k)
-          if (fail[k]) {
-            double* st = B.st(k);
-            eb[k] = strain_energy(st, 2);
-            clear_loads(st, 2);
-          }
-    } else if constexpr (D == 2) {
-      const auto& p = sim.particles;
-      const Plane P{p.x.data(), p.y.data(), p.vx.data(), p.vy.data(), p.wz.data(), p.radius.data(),
-                    B.ia.data(), B.ib.data(), sim.domain.periodic[0], sim.domain.periodic[1], &sim.domain};
-      par::chunk_reduce<2>(chunks, B.chunk_bounds(), scratch_, [&](size_t lo, size_t hi, double* sm) {
-        for (size_t k = lo; k < hi; ++k) {
-          double* f = fb + k * st;
-          fail[k] = 0;
-          if (broken[k]) { f[0] = f[1] = f[2] = f[3] = 0; continue; }
-          double e = 0;
-          const int mode = bond_2d(P, k, dt, B.st(k), f, e, tally);
-          if (mode) {
-            fail[k] = static_cast<char>(mode);
-            eb[k] = e;
-            sm[1] += 1;
-          } else if (tally) {
-            sm[0] += e;
-          }
-        }
-        B.scatter_forces(parts, D, lo, hi);
-      }, cross, sums);
-    } else {
-      par::chunk_reduce<2>(chunks, B.chunk_bounds(), scratch_, [&](size_t lo, size_t hi, double* sm) {
-        for (size_t k = lo; k < hi; ++k) {
-          double* f = fb + k * st;
-          fail[k] = 0;
-          if (broken[k]) { for (int c = 0; c < st; ++c) f[c] = 0; continue; }
-          double e = 0;
-          bond_one<D>(sim, k, dt, B.st(k), f, fail[k], e);
-          if (fail[k]) {
-            for (int c = 0; c < st; ++c) f[c] = 0;
-            eb[k] = e;
-            sm[1] += 1;
-          } else if (tally) {
-            sm[0] += e;
-          }
-        }
-        B.scatter_forces(parts, D, lo, hi);
-      }, cross, sums);
-    }
+      B.scatter_forces(sim.particles, 3, lo, hi);
+    }, [&](int c) { B.add_cross(sim.particles, 3, c); }, sums);
+  }
+
+  void kernel(Simulation& sim, bool update) {
+    auto& B = sim.bonds;
+    const int dim = sim.domain.dimension;
+    const double dt = update ? sim.dt : 0.0;
+    const par::Chunks chunks(sim.particles.size(), dim, sim.chunks);
+    if (ebuf_.size() != B.size()) ebuf_.assign(B.size(), 0.0);
+    double sums[2] = {0, 0};  // stored energy (when tallying), failures
+    if (dim == 2) kernel_2d(sim, chunks, dt, update, sums);
+    else kernel_3d(sim, chunks, dt, sums);
     if (sums[1] > 0)
-      for (size_t k = 0; k < nb; ++k)
-        if (fail[k]) sim.break_bond(k, static_cast<CrackMode>(fail[k]), eb[k], B.st(k)[RAD]);
-    if (tally) sim.energy.bond_strain += sums[0];
+      for (size_t k = 0; k < B.size(); ++k)
+        if (B.fail[k]) sim.break_bond(k, static_cast<CrackMode>(B.fail[k]), ebuf_[k], B.st(k)[RAD]);
+    if (sim.energy.tally) sim.energy.bond_strain += sums[0];
   }
 
   std::vector<double> scratch_;

@@ -1,83 +1,170 @@
-// The 2D parallel bond has two implementations of one law: the vectorised block loop
-// (BondParallel::block_2d, taken when x and y are not periodic and the rate effect is off) and the
-// scalar one (bond_2d, taken otherwise). A specimen loaded to failure must follow the same path with
-// both: the rate effect switched on with a coefficient so small that its gain is exactly 1 sends the
-// same deck through the scalar code.
-#include <gtest/gtest.h>
-
+// The 2D parallel bond runs W bonds at a time (BondParallel::lanes_2d, W = 2 or 8 by build) and its
+// remainder one at a time (W = 1), with the options of the step as lane-wise code: separations by
+// minimum image when x or y is periodic, the rate effect's gain. A row of independent pairs, every
+// pair loaded alike, puts bonds in both: each bond's loads, stored energy and breaking step must
+// match the closed form, so a change in either width's arithmetic fails here. The 3D kernel shares
+// the strength test and the rate gain (parallel_law.hpp) and is held to the same breaking steps.
 #include <cmath>
+#include <cstdio>
 #include <string>
 
-#include "core/simulation.hpp"
-#include "input/input.hpp"
+#include "bond_fixture.hpp"
 
-namespace cleave {
+namespace cleave_bonds_test {
 namespace {
 
-struct Outcome {
-  std::vector<double> x, y, wz;
-  int64_t nbroken = 0, ntensile = 0, nshear = 0;
-  double bond_strain = 0;
-  size_t nbonds = 0, fbuf = 0;  // bonds, and doubles in the bond force buffer after the run
+constexpr double E = 35e9, K = 1.5;
+constexpr int kPairs = 19;  // 9 groups of 2 and one single bond, or 2 groups of 8 and three singles
+
+class BondParallelLanes : public BondSim {
+ public:
+  using BondSim::sim;
+  using BondSim::step;
+  double r = 1e-3;
+  double kn = E / (2 * 1e-3), ks = kn / K;
+  int dim = 2;
+  std::vector<int> as, bs;
+
+  // kPairs bonded pairs of equal disks along x (b to the right of a), each pair far from the others.
+  // periodic: x is periodic and every pair straddles the boundary (b's image is the bonded one).
+  void pairs(int d, const std::string& args, bool periodic = false) {
+    dim = d;
+    box(d);
+    sim.domain.lo[0] = -0.01; sim.domain.hi[0] = 0.01;  // (a small box: few neighbour bins)
+    sim.domain.lo[1] = -0.05; sim.domain.hi[1] = 0.05;
+    sim.domain.periodic[0] = periodic;
+    for (int j = 0; j < kPairs; ++j) {
+      const double y = 4 * r * (j - kPairs / 2);
+      const double xa = periodic ? sim.domain.hi[0] - 0.5 * r : 0.0;
+      const double xb = periodic ? xa + 2 * r - sim.domain.length(0) : xa + 2 * r;
+      as.push_back(add(xa, y, 0, r));
+      bs.push_back(add(xb, y, 0, r));
+    }
+    exec("bond_style parallel emod 35GPa kratio 1.5 " + args);
+    for (int j = 0; j < kPairs; ++j) bond(as[j], bs[j]);
+  }
+  double area() const { return dim == 2 ? 2 * r : kPi * r * r; }
+  double iner() const { return dim == 2 ? 2.0 / 3.0 * r * r * r : 0.25 * kPi * r * r * r * r; }
+  size_t bond_of(int j) const {  // (bonds may be reordered by particle index)
+    for (size_t k = 0; k < sim.bonds.size(); ++k)
+      if (sim.bonds.ia[k] == as[j] || sim.bonds.ib[k] == as[j]) return k;
+    return sim.bonds.size();
+  }
+  // The same move of every pair.
+  std::vector<Move> all(Move ma, Move mb) const {
+    std::vector<Move> v;
+    for (int j = 0; j < kPairs; ++j) {
+      ma.i = as[j]; mb.i = bs[j];
+      v.push_back(ma); v.push_back(mb);
+    }
+    return v;
+  }
+  // Steps `mv` until every bond has broken (or max_steps); each bond's breaking step in `at`.
+  std::vector<int> break_steps(const std::vector<Move>& mv, int max_steps) {
+    std::vector<int> at(kPairs, -1);
+    for (int s = 1; s <= max_steps; ++s) {
+      step(mv);
+      int left = 0;
+      for (int j = 0; j < kPairs; ++j) {
+        if (at[j] < 0 && sim.bonds.broken[bond_of(j)]) at[j] = s;
+        left += at[j] < 0;
+      }
+      if (!left) break;
+    }
+    return at;
+  }
+  // Every bond breaks at `expect` in mode `mode` (1 tensile, 2 shear).
+  void expect_all_break_at(const std::vector<int>& at, int expect, int mode) {
+    for (int j = 0; j < kPairs; ++j) {
+      EXPECT_EQ(at[j], expect) << "bond of pair " << j;
+      EXPECT_EQ(sim.bonds.broken[bond_of(j)], mode) << "bond of pair " << j;
+    }
+  }
 };
 
-Outcome run(const std::string& bond_extra, int steps) {
-  Simulation sim;
-  sim.set_screen(false);
-  Input in(sim);
-  sim.input = &in;
-  in.run_string(
-      "units si\ndimension 2\nboundary f f p\n"
-      "region box block -6mm 6mm -11mm 11mm -0.5 0.5\ncreate_box 1 box\n"
-      "region spec block -4mm 4mm -8mm 8mm -0.5 0.5\n"
-      "create_particles 1 region spec radius uniform 0.3mm 0.45mm density 2400 porosity 0.21 seed 3\n"
-      "contact_style linear emod 10GPa kratio 1.5 friction 0.5\n"
-      "bond_style parallel emod 10GPa kratio 1.5 tensile 8MPa 2MPa shear 16MPa 4MPa seed 5 "
-      "microcracks 0.1 1e-7 " + bond_extra + "\n"
-      "create_bonds all gap 0.02mm\n"
-      "fix top all wall_move plane y 8mm hi velocity 0 -0.5 0\n"
-      "fix bot all wall_move plane y -8mm lo velocity 0 0.5 0\n"
-      "fix nve all nve/sphere damp/local 0.7\n"
-      "timestep auto 0.8\nthermo 100000\n"
-      "run " + std::to_string(steps) + "\n",
-      "paths.in");
-  Outcome o;
-  const auto& p = sim.particles;
-  for (size_t i = 0; i < p.size(); ++i) {
-    o.x.push_back(p.x[i]); o.y.push_back(p.y[i]); o.wz.push_back(p.wz[i]);
+// One step from rest, every pair stretched by du, sheared by dv or bent by 2 th (one at a time):
+// Fn = kn A du, |Fs| = ks A dv (Fs along -t, t = z x n), Mb = -kn I 2 th, and the stored energy
+// U = (kn A du^2 + ks A dv^2 + kn I (2 th)^2) / 2, per bond and as the lanes' tally.
+// (The second-order terms of a step, (dv / 2r)^2, are 1e-12 of the loads.)
+void check_one_step(BondParallelLanes& T, bool periodic) {
+  const double A = T.area(), I = T.iner();
+  for (int load = 0; load < 3; ++load) {
+    const double du = load == 0 ? 1e-8 : 0.0, dv = load == 1 ? 2e-9 : 0.0, th = load == 2 ? 1e-6 : 0.0;
+    SCOPED_TRACE("load " + std::to_string(load) + (periodic ? " periodic" : ""));
+    T.sim.clear(); T.as.clear(); T.bs.clear();
+    T.pairs(2, "tensile 1e15 0 shear 1e15 0", periodic);
+    T.sim.energy.tally = true;
+    T.step(T.all({.thz = -th}, {.dx = du, .dy = dv, .thz = th}));
+    // (a shear dv also stretches the bond by dv^2 / 2L, L = 2r)
+    const double fn = T.kn * A * (du + dv * dv / (4 * T.r)), fs = T.ks * A * dv, mb = T.kn * I * 2 * th;
+    const double scale = fn + fs + mb / T.r;
+    double U = 0;
+    for (int j = 0; j < kPairs; ++j) {
+      const double* s = T.sim.bonds.st(T.bond_of(j));
+      EXPECT_NEAR(s[P_FN], fn, 1e-9 * scale) << "pair " << j;
+      EXPECT_NEAR(std::hypot(s[P_FSX], s[P_FSY]), fs, 1e-9 * scale) << "pair " << j;
+      EXPECT_LE(s[P_FSY], 0.0) << "pair " << j;
+      EXPECT_NEAR(s[P_MBZ], -mb, 1e-9 * scale * T.r) << "pair " << j;
+      const double u = 0.5 * (fn * fn / (T.kn * A) + fs * fs / (T.ks * A) + mb * mb / (T.kn * I));
+      EXPECT_REL(T.sim.bond_style->energy(T.sim, T.bond_of(j)), u, 1e-9) << "pair " << j;
+      U += u;
+    }
+    EXPECT_REL(T.sim.energy.bond_strain, U, 1e-9);  // the lanes' own tally
+    EXPECT_TRUE(T.sim.bonds.fbuf.empty());           // the lanes scatter their forces themselves
   }
-  o.nbroken = sim.bonds.nbroken; o.ntensile = sim.bonds.ntensile; o.nshear = sim.bonds.nshear;
-  for (size_t k = 0; k < sim.bonds.size(); ++k) o.bond_strain += sim.bond_style->energy(sim, k);
-  o.nbonds = sim.bonds.size();
-  o.fbuf = sim.bonds.fbuf.size();
-  return o;
 }
 
-TEST(BondParallelPaths, VectorisedAndScalar2DAgree) {
-  // Elastic part first: no bond has broken yet, the two paths must agree to rounding.
-  Outcome a = run("", 300), b = run("rate 1e-300 1", 300);
-  ASSERT_EQ(a.x.size(), b.x.size());
-  ASSERT_GT(a.bond_strain, 0.0);
-  EXPECT_EQ(a.nbroken, b.nbroken);
-  double span = 0, dmax = 0;
-  for (size_t i = 0; i < a.x.size(); ++i) {
-    span = std::max(span, std::abs(a.y[i]));
-    dmax = std::max({dmax, std::abs(a.x[i] - b.x[i]), std::abs(a.y[i] - b.y[i])});
-  }
-  EXPECT_LT(dmax, 1e-12 * span);
-  EXPECT_NEAR(a.bond_strain, b.bond_strain, 1e-9 * a.bond_strain);
-  // The vectorised path scatters its forces itself and holds no force buffer (peak memory, issue 6);
-  // the scalar path writes 4 doubles a bond there.
-  EXPECT_EQ(a.fbuf, 0u);
-  EXPECT_EQ(b.fbuf, 4 * b.nbonds);
+TEST_F(BondParallelLanes, EveryBondOfABlockHasTheClosedFormLoads) { check_one_step(*this, false); }
 
-  // To failure: the same bonds break in the same modes (a difference in the last bits could flip a
-  // bond at its threshold, so counts are compared with a small tolerance).
-  Outcome c = run("", 3000), d = run("rate 1e-300 1", 3000);
-  ASSERT_GT(c.nbroken, 20) << "the specimen should be failing";
-  EXPECT_NEAR(static_cast<double>(c.nbroken), static_cast<double>(d.nbroken), 0.05 * c.nbroken + 2);
-  EXPECT_NEAR(static_cast<double>(c.ntensile), static_cast<double>(d.ntensile), 0.05 * c.ntensile + 2);
+TEST_F(BondParallelLanes, AcrossAPeriodicBoundaryByMinimumImage) { check_one_step(*this, true); }
+
+// Pulled apart by du a step, a bond breaks at the first step n with n kn A du >= sigma_c A: du is
+// chosen so that this is step 2000 (ub / du = 1999.5), and a 0.1 % change of the law moves it by two.
+TEST_F(BondParallelLanes, AllBreakInTensionAtTheSameClosedFormStep) {
+  for (bool periodic : {false, true}) {
+    sim.clear(); as.clear(); bs.clear();
+    pairs(2, "tensile 50MPa 0 shear 1e15 0", periodic);
+    const double du = 50e6 / kn / 1999.5;
+    expect_all_break_at(break_steps(all({}, {.dx = du}), 2100), 2000, 1);
+  }
+}
+
+TEST_F(BondParallelLanes, AllBreakInShearAndInBendingAtTheClosedFormStep) {
+  pairs(2, "tensile 1e15 0 shear 30MPa 0");
+  const double dv = 30e6 / ks / 1999.5;
+  expect_all_break_at(break_steps(all({}, {.dy = dv}), 2100), 2000, 2);
+  // bending: |Mb| R / I >= sigma_c (beta 1), Mb = kn I th
+  sim.clear(); as.clear(); bs.clear();
+  pairs(2, "tensile 50MPa 0 shear 1e15 0");
+  const double dth = 50e6 / (kn * r) / 1999.5;
+  expect_all_break_at(break_steps(all({.thz = -dth / 2}, {.thz = dth / 2}), 2100), 2000, 1);
+}
+
+// The rate effect: pulled at the strain rate du / (dt 2r) = e^2 RATE0, the strength is
+// (1 + 2 C) sigma_c. In 2D (lanes, also across a periodic boundary) and in 3D.
+TEST_F(BondParallelLanes, RateGainRaisesTheBreakingStep) {
+  const double C = 0.25, gain = 1 + 2 * C;
+  for (int d : {2, 3})
+    for (bool periodic : {false, true}) {
+      if (d == 3 && periodic) continue;
+      sim.clear(); as.clear(); bs.clear();
+      const double du = gain * 50e6 / kn / 1999.5, rate0 = du / (dt * 2 * r) / std::exp(2.0);
+      char rate[64];
+      std::snprintf(rate, sizeof rate, " rate %.17g %.17g", C, rate0);
+      pairs(d, std::string("tensile 50MPa 0 shear 1e15 0") + rate, periodic);
+      SCOPED_TRACE("dim " + std::to_string(d) + (periodic ? " periodic" : ""));
+      expect_all_break_at(break_steps(all({}, {.dx = du}), 2100), 2000, 1);
+    }
+}
+
+// Below the reference rate there is no gain.
+TEST_F(BondParallelLanes, NoGainBelowTheReferenceRate) {
+  const double du = 50e6 / kn / 1999.5;
+  char rate[64];
+  std::snprintf(rate, sizeof rate, " rate 0.5 %.17g", 1.01 * du / (dt * 2 * r));
+  pairs(2, std::string("tensile 50MPa 0 shear 1e15 0") + rate);
+  expect_all_break_at(break_steps(all({}, {.dx = du}), 2100), 2000, 1);
 }
 
 }  // namespace
-}  // namespace cleave
+}  // namespace cleave_bonds_test
