@@ -42,8 +42,7 @@ from esys.lsm.util import Vec3, BoundingBox
 from esys.lsm.geometry import SimpleSphere, TaggedIdConnection
 import numpy as np
 from scipy.spatial import cKDTree
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))  # (side_by_side also sets PYTHONPATH)
-from lammps_atoms import read_atoms
+from lammps_atoms import read_atoms  # bench/peers/, on PYTHONPATH (side_by_side.py sets it)
 
 data, steps = sys.argv[1], int(sys.argv[2])
 T00 = time.time()

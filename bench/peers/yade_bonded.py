@@ -5,9 +5,8 @@
 # The walls are FrictMat (Cundall-Strack contacts, no cohesion). Only the Atoms section is read: an
 # earlier draft also took the Velocities section for atoms (19,858 coincident zero-size bodies, which
 # is why it never reached its first step).
-import os, sys, time
-sys.path.insert(0, os.path.dirname(os.path.abspath(sys.argv[0])))  # (side_by_side also sets PYTHONPATH)
-from lammps_atoms import read_atoms
+import sys, time
+from lammps_atoms import read_atoms  # bench/peers/, on PYTHONPATH (side_by_side.py sets it)
 data, steps = sys.argv[1], int(sys.argv[2])
 mat = O.materials.append(CohFrictMat(young=4e11, poisson=0.5, frictionAngle=atan(0.4), density=2400,
                                      normalCohesion=1e30, shearCohesion=1e30, momentRotationLaw=True))

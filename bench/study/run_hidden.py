@@ -2,8 +2,8 @@
 """Longer versions of the hidden-effect tests (tests/decks/test_study.py): larger specimens (25 x 50 mm,
 0.5-0.75 mm disks, a 30 mm Brazilian disc), every scenario, and a summary table.
 
-Usage: /usr/bin/python3 bench/study/run_hidden.py /path/to/cleave [-o DIR] [-j N] [--size small|large]
-                                                  [--only NAME[,NAME]] [--no-calibrate]
+Usage: PYTHONPATH=tools /usr/bin/python3 bench/study/run_hidden.py /path/to/cleave [-o DIR] [-j N]
+                                       [--size small|large] [--only NAME[,NAME]] [--no-calibrate]
 
 Writes DIR/NAME/{measurements.yaml,study.yaml,diagnose/,calibrate/} and DIR/summary.md; results of a run
 on this machine are kept in bench/study/RESULTS.md.
@@ -13,9 +13,7 @@ import os
 import sys
 import time
 
-HERE = os.path.dirname(os.path.abspath(__file__))
-sys.path.insert(0, os.path.join(HERE, "..", "..", "tools"))
-from cleave_study import hidden  # noqa: E402
+from cleave_study import hidden
 
 
 def main():
