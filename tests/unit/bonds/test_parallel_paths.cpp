@@ -83,7 +83,8 @@ class BondParallelLanes : public BondSim {
 };
 
 // One step from rest, every pair stretched by du, sheared by dv or bent by 2 th (one at a time):
-// Fn = kn A du, |Fs| = ks A dv (Fs along -t, t = z x n), Mb = -kn I 2 th, and the stored energy
+// Fn = kn A du, |Fs| = ks A dv (Fs along -t, t = z x n), Mb = -kn I 2 th, the forces and torques on
+// the particles that follow, and the stored energy
 // U = (kn A du^2 + ks A dv^2 + kn I (2 th)^2) / 2, per bond and as the lanes' tally.
 // (The second-order terms of a step, (dv / 2r)^2, are 1e-12 of the loads.)
 void check_one_step(BondParallelLanes& T, bool periodic) {
@@ -105,6 +106,16 @@ void check_one_step(BondParallelLanes& T, bool periodic) {
       EXPECT_NEAR(std::hypot(s[P_FSX], s[P_FSY]), fs, 1e-9 * scale) << "pair " << j;
       EXPECT_LE(s[P_FSY], 0.0) << "pair " << j;
       EXPECT_NEAR(s[P_MBZ], -mb, 1e-9 * scale * T.r) << "pair " << j;
+      // on b: -Fn n + Fs and the moment -Mb, with the arms along n: tz = r |Fs| +- Mb
+      const auto& p = T.sim.particles;
+      const int ia = T.as[j], ib = T.bs[j];
+      const double fx = -fn + fs * dv / (2 * T.r);  // (Fs along -t, with t turned by dv / 2r)
+      EXPECT_NEAR(p.fx[ib], fx, 1e-9 * scale) << "pair " << j;
+      EXPECT_NEAR(p.fx[ia], -fx, 1e-9 * scale) << "pair " << j;
+      EXPECT_NEAR(p.fy[ib], -fs, 1e-9 * scale) << "pair " << j;
+      EXPECT_NEAR(p.fy[ia], fs, 1e-9 * scale) << "pair " << j;
+      EXPECT_NEAR(p.tz[ia], T.r * fs + mb, 1e-9 * scale * T.r) << "pair " << j;
+      EXPECT_NEAR(p.tz[ib], T.r * fs - mb, 1e-9 * scale * T.r) << "pair " << j;
       const double u = 0.5 * (fn * fn / (T.kn * A) + fs * fs / (T.ks * A) + mb * mb / (T.kn * I));
       EXPECT_REL(T.sim.bond_style->energy(T.sim, T.bond_of(j)), u, 1e-9) << "pair " << j;
       U += u;
@@ -138,6 +149,30 @@ TEST_F(BondParallelLanes, AllBreakInShearAndInBendingAtTheClosedFormStep) {
   pairs(2, "tensile 50MPa 0 shear 1e15 0");
   const double dth = 50e6 / (kn * r) / 1999.5;
   expect_all_break_at(break_steps(all({.thz = -dth / 2}, {.thz = dth / 2}), 2100), 2000, 1);
+}
+
+// Both disks of a pair turned alike by th a step shear the bond by th L at the contact (L the
+// centre distance) without moving the centres: the normal force stays as set. Compressed first by dc,
+// the bond breaks in shear at ks A L n th >= c A + kn A dc tan(phi) (Coulomb), here at step 2000.
+TEST_F(BondParallelLanes, CompressionRaisesTheShearStrengthByFnTanPhi) {
+  for (int d : {2, 3}) {
+    SCOPED_TRACE("dim " + std::to_string(d));
+    sim.clear(); as.clear(); bs.clear();
+    pairs(d, "tensile 1e15 0 cohesion 3MPa friction_angle 40");
+    const double dc = 1e-6, L = 2 * r - dc, A = area();
+    step(all({}, {.dx = -dc}));
+    const double resist = 3e6 * A + kn * A * dc * std::tan(40 * kPi / 180);
+    const double th = resist / (ks * A * L) / 1999.5;
+    const Move ma = d == 2 ? Move{.thz = th} : Move{.thy = th}, mb = ma;
+    expect_all_break_at(break_steps(all(ma, mb), 2100), 2000, 2);
+  }
+}
+
+// 3D: twisted by dth a step, beta |Mt| R / J >= tau_c with Mt = ks J n dth, at step 2000.
+TEST_F(BondParallelLanes, TwistBreaksAtTauCJOverBetaR) {
+  pairs(3, "tensile 1e15 0 shear 30MPa 0 beta 0.8");
+  const double dth = 30e6 / (0.8 * r * ks) / 1999.5;
+  expect_all_break_at(break_steps(all({.thx = -dth / 2}, {.thx = dth / 2}), 2100), 2000, 2);
 }
 
 // The rate effect: pulled at the strain rate du / (dt 2r) = e^2 RATE0, the strength is
