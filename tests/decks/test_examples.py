@@ -139,29 +139,15 @@ def test_quick_set_timestep_auto_0_8(sweep):
     assert got is not None and abs(got - 0.8) < 1e-5, got
 
 
-def _ucs_deck():
-    with open(os.path.join(ROOT, "examples", "ucs_flaw", "in.ucs")) as f:
-        return f.read()
-
-
-def test_ucs_deck_has_one_run_2000000():
-    assert _ucs_deck().count("run          2000000") == 1
-
-
 @pytest.mark.parametrize("extra, want", [
     (["-var", "params", "red_sandstone_calibrated.yaml"], 1.0),
     (["-var", "params", "red_sandstone_calibrated.yaml", "-var", "dt_safety", "0.5"], 0.5)])
 def test_timestep_auto_from_params_and_command_line(cleave, workdir, extra, want):
-    deck = _ucs_deck()
-    assert deck.count("run          2000000") == 1
-    short = os.path.join(workdir, "in.ucs_short")
-    with open(short, "w") as f:
-        f.write(deck.replace("run          2000000", "run          10"))
     d = os.path.join(workdir, f"dt_{want}")
     os.makedirs(d, exist_ok=True)
-    r2 = subprocess.run([cleave, "-in", short, "-var", "alpha", "intact", "-var", "res", "quick", "-screen",
-                         "none"] + extra, cwd=d, capture_output=True, text=True, timeout=600,
-                        env=dict(os.environ, OMP_NUM_THREADS="1"))
+    r2 = subprocess.run([cleave, "-in", os.path.join(ROOT, "examples", "ucs_flaw", "in.ucs"), "-var", "alpha",
+                         "intact", "-var", "res", "quick", "-var", "max_steps", "10", "-screen", "none"] + extra,
+                        cwd=d, capture_output=True, text=True, timeout=600, env=dict(os.environ, OMP_NUM_THREADS="1"))
     got = dt_ratio(open(os.path.join(d, "log.cleave")).read()) if r2.returncode == 0 else None
     assert got is not None and abs(got - want) < 1e-5, f"{got} {r2.stderr[-500:]}"
 
