@@ -28,8 +28,9 @@ ROOT = os.path.dirname(HERE)
 ANGLES = ["0", "15", "30", "45", "60", "75", "90", "intact"]
 COLUMNS = ["dip_angle_deg", "peak_strength_MPa", "peak_strain_percent", "E_GPa", "n_cracks", "n_tensile",
            "n_shear", "n_bonds", "n_broken", "damage_D"]
-SHARED = os.path.join(ROOT, "..", "shared", "data", "red_sandstone")
-# The paper's Table 4 and the measurements (copied so the tool runs without ../shared).
+# The reference study's Table 4 (PFC2D) and laboratory measurements, shipped with the example.
+REFERENCE = os.path.join(ROOT, "examples", "ucs_flaw", "reference")
+# The same figures for the tables this tool prints.
 PAPER = {"0": 46.54, "15": 52.89, "30": 52.63, "45": 56.81, "60": 65.80, "75": 70.63, "90": 72.07, "intact": 78.73}
 LAB = {"0": 80.43 * (1 - 0.533), "90": 80.43 * (1 - 0.056), "intact": 80.43}
 # The rest of Table 4 (PFC2D): peak strain (%), microcracks, damage D.
@@ -147,8 +148,8 @@ def main():
         subprocess.run(py + ["stress-strain"] + logs + sum([["--label", f"{x}" + ("" if x == "intact" else " deg")]
                                                             for x in angles], []) +
                        ["-o", os.path.join(out, "stress_strain.png")], check=True)
-        paper = os.path.join(SHARED, "pfc2d_results.csv")
-        lab = os.path.join(SHARED, "lab_properties.yaml")
+        paper = os.path.join(REFERENCE, "pfc2d_results.csv")
+        lab = os.path.join(REFERENCE, "lab_properties.yaml")
         sw = ["sweep", os.path.join(out, "results.csv"), "-o", os.path.join(out, "sweep")]
         if os.path.exists(paper):
             sw += ["--paper", paper, "--lab", lab]

@@ -10,6 +10,7 @@
 
 #include "core/command.hpp"
 #include "core/fix.hpp"
+#include "core/formulas.hpp"
 #include "domain/domain.hpp"
 #include "domain/region.hpp"
 #include "input/host.hpp"
@@ -78,6 +79,11 @@ class Simulation : public InputHost {
   void message(const std::string& text, bool to_log = true) override;
   void open_log(const std::string& path, bool append) override;
   void log_message(const std::string& text) override { log_only(text); }
+  void set_formulas(Formulas* f) override { formulas_ = f; }
+
+  // The deck's variables, for styles that evaluate them (thermo v_ columns, fix halt, fix peak, a
+  // wall velocity); nullptr without a deck reader.
+  Formulas* formulas() const { return formulas_; }
 
   // Output streams: screen (stdout unless -screen none) and log.cleave.
   void set_screen(bool on) { screen_ = on; }
@@ -120,7 +126,7 @@ class Simulation : public InputHost {
   std::vector<std::unique_ptr<Dump>> dumps;
   std::unique_ptr<Thermo> thermo;
   Energy energy;
-  Input* input = nullptr;    // set by main: evaluates v_ references
+  Input* input = nullptr;    // the deck reader (set by main), for the commands that run deck text
   std::string units = "si";
 
   int64_t step = 0;
@@ -147,6 +153,7 @@ class Simulation : public InputHost {
   void end_of_step_output(bool last);
   bool screen_ = true;
   std::FILE* log_ = nullptr;
+  Formulas* formulas_ = nullptr;
   bool halt_ = false;
   std::string halt_reason_;
 };

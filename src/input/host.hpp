@@ -10,6 +10,8 @@
 
 namespace cleave {
 
+class Formulas;
+
 class InputHost {
  public:
   virtual ~InputHost() = default;
@@ -32,6 +34,9 @@ class InputHost {
   virtual void log_message(const std::string& text) { message(text, true); }
   // "log FILE [append]" / "log none".
   virtual void open_log(const std::string& path, bool append) = 0;
+  // The reader's variables, given to the host by the reader's constructor (nullptr by its destructor),
+  // so that the engine's styles can evaluate variables without knowing the reader.
+  virtual void set_formulas(Formulas* f) { (void)f; }
 };
 
 }  // namespace cleave

@@ -119,8 +119,8 @@ struct Input::RawCommand {
   int line = 0;      // first physical line
 };
 
-Input::Input(InputHost& host) : host_(host), vars_(host) {}
-Input::~Input() = default;
+Input::Input(InputHost& host) : host_(host), vars_(host) { host_.set_formulas(&vars_); }
+Input::~Input() { host_.set_formulas(nullptr); }
 
 void Input::set_cli_variable(const std::string& name, const std::vector<std::string>& values) {
   vars_.define_cli(name, values);

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "input/expression.hpp"
+#include "core/formulas.hpp"
 #include "input/host.hpp"
 
 namespace cleave {
@@ -25,9 +26,12 @@ struct Variable {
 
 const char* style_name(Variable::Style s);
 
-class Variables {
+class Variables : public Formulas {
  public:
   explicit Variables(InputHost& host) : host_(host) {}
+  // Formulas: what the engine's styles may ask of the variables.
+  bool has_variable(std::string_view name) const override { return exists(name); }
+  double variable_at_step(std::string_view name, int64_t step) override { return number_at_step(name, step); }
   // Define from a `variable NAME STYLE args...` command (args after STYLE). Throws InputError via cmd.
   // LAMMPS rules: an existing index/loop variable is left alone (so -var wins); equal, string and
   // internal are replaced; redefining with a different style is an error. The caller (Input)

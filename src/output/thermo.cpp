@@ -8,7 +8,6 @@
 #include <fmt/format.h>
 
 #include "core/simulation.hpp"
-#include "input/input.hpp"
 
 namespace cleave {
 
@@ -88,8 +87,8 @@ std::optional<double> Thermo::keyword(Simulation& sim, std::string_view k) {
 
 double Thermo::value(Simulation& sim, const std::string& col) {
   if (col.rfind("v_", 0) == 0) {
-    if (!sim.input) throw InputError("variables are not available");
-    return sim.input->variables().number_at_step(col.substr(2), sim.step);
+    if (!sim.formulas()) throw InputError("variables are not available");
+    return sim.formulas()->variable_at_step(col.substr(2), sim.step);
   }
   auto ref = [&](bool fix) -> double {
     std::string body = col.substr(2);

@@ -14,7 +14,6 @@
 #include <fmt/format.h>
 
 #include "core/simulation.hpp"
-#include "input/input.hpp"
 #include "output/thermo.hpp"
 
 namespace cleave {
@@ -75,8 +74,8 @@ class FixHalt : public Fix {
 
   void init(Simulation& sim) override {
     if (attr_[0] == 'v' && attr_[1] == '_') {
-      if (!sim.input) throw InputError(fmt::format("fix halt {}: variables are not available", id));
-      if (!sim.input->variables().exists(ref_))
+      if (!sim.formulas()) throw InputError(fmt::format("fix halt {}: variables are not available", id));
+      if (!sim.formulas()->has_variable(ref_))
         throw InputError(fmt::format("fix halt {}: variable '{}' is not defined", id, ref_));
     } else if (attr_[0] == 'f' && attr_[1] == '_') {
       if (!sim.find_fix(ref_)) throw InputError(fmt::format("fix halt {}: unknown fix '{}'", id, ref_));
@@ -105,7 +104,7 @@ class FixHalt : public Fix {
   double attribute(Simulation& sim) const {
     const char c = attr_[0];
     if (attr_.size() > 2 && attr_[1] == '_') {
-      if (c == 'v') return sim.input->variables().number_at_step(ref_, sim.step);
+      if (c == 'v') return sim.formulas()->variable_at_step(ref_, sim.step);
       if (c == 'f' || c == 'c') {
         auto v = c == 'f' ? sim.fix_value(ref_, index_) : sim.compute_value(ref_, index_);
         if (!v) throw RuntimeError(fmt::format("fix halt {}: unknown {} '{}'", id, c == 'f' ? "fix" : "compute", ref_));

@@ -7,7 +7,6 @@
 #include <fmt/format.h>
 
 #include "core/simulation.hpp"
-#include "input/input.hpp"
 
 namespace cleave {
 
@@ -46,7 +45,10 @@ class FixPeak : public Fix {
 
  private:
   void sample(Simulation& sim) {
-    double v = name_.rfind("v_", 0) == 0 ? sim.input->variables().number_at_step(name_.substr(2), sim.step) : *sim.thermo_keyword(name_);
+    if (name_.rfind("v_", 0) == 0 && !sim.formulas())
+      throw InputError(fmt::format("fix peak {}: variables are not available", id));
+    double v = name_.rfind("v_", 0) == 0 ? sim.formulas()->variable_at_step(name_.substr(2), sim.step)
+                                         : *sim.thermo_keyword(name_);
     if (!std::isfinite(v)) return;
     current_ = v;
     if (v > peak_) { peak_ = v; peak_step_ = sim.step; }

@@ -1,4 +1,5 @@
 // fix ID GROUP wall_move plane AXIS POSITION lo|hi [velocity VX VY VZ] [kn K] [ks K] [friction MU]
+// (each velocity component a number or v_NAME, an equal-style variable evaluated every step)
 //
 // A rigid planar wall (a loading platen) perpendicular to AXIS (x, y or z; not z in 2D) at
 // POSITION. `lo`: the wall bounds the particles from below (they are on its +AXIS side, contact
@@ -59,6 +60,15 @@ class FixWallMove : public Fix {
       std::string kw = ar.keyword({"velocity", "kn", "ks", "friction"});
       if (kw == "velocity") {
         for (int d = 0; d < 3; ++d) {
+          // v_NAME: an equal-style variable evaluated at every step (a ramp, a servo), as in LAMMPS's
+          // fix move variable.
+          if (!ar.done() && ar.peek().text.rfind("v_", 0) == 0) {
+            vvar_[d] = ar.word("wall velocity variable").substr(2);
+            if (!a.sim.formulas() || !a.sim.formulas()->has_variable(vvar_[d]))
+              ar.fail(fmt::format("undefined variable '{}'", vvar_[d]));
+            if (a.sim.domain.dimension == 2 && d == 2) ar.fail("VZ must be 0 in 2D");
+            continue;
+          }
           v_[d] = ar.number("wall velocity", Quantity::Velocity);
           if (!std::isfinite(v_[d])) ar.fail("wall velocity must be finite");
         }
@@ -82,9 +92,13 @@ class FixWallMove : public Fix {
     // The law is cached per particle, filled lazily (the contact style may have changed).
     auto& law = sim.particles.add_peratom(law_name_, 3);
     std::fill(law.begin(), law.end(), 0.0);
+    update_velocity(sim);
   }
 
-  void initial_integrate(Simulation& sim) override { pos_ += v_[axis_] * sim.dt; }
+  void initial_integrate(Simulation& sim) override {
+    update_velocity(sim);
+    pos_ += v_[axis_] * sim.dt;
+  }
 
   void post_force(Simulation& sim) override {
     auto& p = sim.particles;
@@ -191,6 +205,12 @@ class FixWallMove : public Fix {
   }
 
  private:
+  // The components given as v_NAME, evaluated now (m/s); a formula fault stops the run naming the step.
+  void update_velocity(Simulation& sim) {
+    for (int d = 0; d < 3; ++d)
+      if (!vvar_[d].empty()) v_[d] = sim.formulas()->variable_at_step(vvar_[d], sim.step);
+  }
+
   // False when the wall would have no normal stiffness.
   bool fill_law(const Simulation& sim, double r, double* L) const {
     WallLaw w{};
@@ -234,6 +254,7 @@ class FixWallMove : public Fix {
   double sign_ = 1.0;  // +1: lo wall (normal +AXIS), -1: hi wall
   double pos_ = 0;
   double v_[3] = {0, 0, 0};
+  std::string vvar_[3];                 // variable names of the components given as v_NAME ("" : a number)
   double kn_ = -1, ks_ = -1, mu_ = -1;  // < 0: from the contact style
   double fprev_[3] = {0, 0, 0};         // force of the wall on the particles at the last evaluation
   double strain_ = 0;

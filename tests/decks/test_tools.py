@@ -18,7 +18,7 @@ import pytest
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 TOOLS = os.path.join(ROOT, "tools")
 PLOT = os.path.join(TOOLS, "cleave_plot.py")
-SHARED = os.path.join(os.path.dirname(ROOT), "shared", "data", "red_sandstone")
+REFERENCE = os.path.join(ROOT, "examples", "ucs_flaw", "reference")
 
 from cleave_post import dump as dp
 from cleave_post import logfile as lf
@@ -628,19 +628,9 @@ def write_sweep_inputs(d):
                 f.write(f"{a},{s},{0.95 + 0.004 * a},{3.9 + 0.006 * a},{3000 + 40 * a},{2400 + 30 * a},"
                         f"{600 + 10 * a},56000,{500 + 35 * a},{(500 + 35 * a) / 56000:.4f}\n")
         f.write("intact,80,1.8,4.4,8800,7000,1800,57000,4900,0.086\n")
-    paper = os.path.join(SHARED, "pfc2d_results.csv")
-    lab = os.path.join(SHARED, "lab_properties.yaml")
-    if not os.path.exists(paper):
-        paper = os.path.join(d, "pfc2d_results.csv")
-        with open(paper, "w") as f:
-            f.write("# Table 4\ndip_angle_deg,peak_strength_MPa,peak_strain_percent,n_microcracks,n_bonds,"
-                    "n_broken_bonds,damage_D\n0,46.54,0.97,3300,56754,491,0.0087\n90,72.07,1.33,7352,56741,3780,"
-                    "0.067\nintact,78.73,1.81,8822,56969,4937,0.087\n")
-    if not os.path.exists(lab):
-        lab = os.path.join(d, "lab.yaml")
-        with open(lab, "w") as f:
-            f.write("intact:\n  ucs_MPa: 80.43\n  youngs_modulus_GPa: 5.02\ndamage_coefficient:\n"
-                    "  mean_at_0_deg: 0.533\n  mean_at_90_deg: 0.056\n")
+    paper = os.path.join(REFERENCE, "pfc2d_results.csv")
+    lab = os.path.join(REFERENCE, "lab_properties.yaml")
+    assert os.path.exists(paper) and os.path.exists(lab), "examples/ucs_flaw/reference/ is part of the repository"
     return res, paper, lab
 
 

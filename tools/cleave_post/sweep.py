@@ -8,7 +8,7 @@ The results CSV (one row per run; several rows of one angle are averaged, with t
     intact,78.0,1.80,4.4,8800,7000,1800,57000,4900,0.086
 
 Lines starting with ``#`` are comments; ``dip_angle_deg`` is a number or ``intact``; an empty field is
-missing. The paper's table (``shared/data/red_sandstone/pfc2d_results.csv``) has the same layout with
+missing. The paper's table (``examples/ucs_flaw/reference/pfc2d_results.csv``) has the same layout with
 ``n_microcracks``/``n_broken_bonds`` and no modulus; its modulus is drawn as the peak secant
 sigma_c / eps_c. The laboratory YAML (``lab_properties.yaml``) gives the intact UCS and modulus
 (``intact.ucs_MPa``, ``intact.youngs_modulus_GPa``) and the measured damage coefficients

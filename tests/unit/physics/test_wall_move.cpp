@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include "input/input.hpp"
 #include "physics_util.hpp"
 
 namespace cleave_physics_test {
@@ -190,6 +191,39 @@ TEST(WallMove, FarWallAndFarParticleMeetAcrossManySkins) {
     sim->run(static_cast<int64_t>((gap / v + 2 * t_contact) / dt));
     EXPECT_NEAR(sim->particles.vy[0], platen ? -2 * v : v, 1e-3 * v) << (platen ? "platen" : "floor");
   }
+}
+
+// A velocity component given as v_NAME is evaluated at the start of every step: with v(step) = c step
+// the wall has moved by dt c (0 + 1 + ... + N-1) after N steps; a fault in the formula stops the run
+// naming the step.
+TEST(WallMove, VelocityFromAVariableIsEvaluatedEveryStep) {
+  auto sim = make_sim(2, -1, 1);
+  cleave::Input in(*sim);
+  sim->input = &in;
+  add(*sim, 0, 0, 0, 0.01, 2650);
+  const double c = -0.25, dt = 1e-3, y0 = 0.5;
+  const int n = 40;
+  in.run_string("variable vy equal " + num(c) + "*step\n", "<test>");
+  cmd(*sim, "fix top all wall_move plane y " + num(y0) + " hi velocity 0 v_vy 0 kn 1e6 ks 0 friction 0");
+  cmd(*sim, "fix 1 all nve/sphere");
+  cmd(*sim, "timestep " + num(dt));
+  cmd(*sim, "thermo 1000");
+  cmd(*sim, "run " + std::to_string(n));
+  const double want = y0 + dt * c * (n * (n - 1) / 2.0);
+  EXPECT_NEAR(*sim->fix_value("top", 4), want, 1e-12);
+  EXPECT_THROW(cmd(*sim, "fix w2 all wall_move plane y 0 lo velocity 0 v_nothing 0 kn 1e6 ks 0 friction 0"),
+               cleave::InputError);
+  in.run_string("variable bad equal 1/(step-50)\n", "<test>");
+  cmd(*sim, "fix top all wall_move plane y " + num(y0) + " hi velocity 0 v_bad 0 kn 1e6 ks 0 friction 0");
+  try {
+    cmd(*sim, "run 20");
+    ADD_FAILURE() << "a division by zero in the wall velocity did not stop the run";
+  } catch (const cleave::InputError& e) {
+    const std::string msg = e.what();
+    EXPECT_NE(msg.find("step 50"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("variable bad: division by zero"), std::string::npos) << msg;
+  }
+  sim->input = nullptr;
 }
 
 TEST(WallMove, NeedsALawAndAValidAxis) {
