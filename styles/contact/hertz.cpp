@@ -6,7 +6,7 @@
 // Both particles are of one material: E* = E / (2 (1 - NU^2)), G = E / (2 (1 + NU)),
 // G* = G / (2 (2 - NU)), R* = ri rj / (ri + rj). With a = sqrt(R* delta):
 //   Fn = 4/3 E* a delta = 4/3 E* sqrt(R*) delta^1.5,   ks = 8 G* a   (Mindlin, no micro-slip)
-// and the incremental Coulomb-capped shear spring of the linear model (contact/pair_loop.hpp).
+// and the incremental Coulomb-capped shear spring of the linear model (contact/pair_kernel.hpp).
 // Strain energy: 2/5 Fn delta + 0.5 |Fs|^2 / ks (the shear term is exact only at fixed ks).
 // 2D: the same (sphere) formulas are used for disks; only the masses are disk masses.
 // Time step and walls need a linear stiffness: the tangent stiffness dFn/ddelta = 2 E* a taken at a

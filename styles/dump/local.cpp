@@ -146,7 +146,7 @@ class DumpLocal : public Dump {
         for (int k = 0; k < 3; ++k) s[k] = nl.hist[static_cast<size_t>(it.q) * hs + k];
       else if (hs == 2 && nl.hist.size() >= static_cast<size_t>(it.q + 1) * hs)
         for (int k = 0; k < 2; ++k) s[k] = nl.hist[static_cast<size_t>(it.q) * hs + k];
-      if (sim.domain.dimension == 2) s[2] = 0;  // 2D: hist[2] is the signed size fs (pair_loop.hpp)
+      if (sim.domain.dimension == 2) s[2] = 0;  // 2D: hist[2] is the signed size fs (contact/pair_kernel.hpp)
       double fs = std::sqrt(s[0] * s[0] + s[1] * s[1] + s[2] * s[2]);
       double lc = p.radius[i] - 0.5 * delta;
       double c[3] = {p.x[i] + lc * nx, p.y[i] + lc * ny, p.z[i] + lc * nz};
