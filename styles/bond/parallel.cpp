@@ -307,13 +307,14 @@ class BondParallel : public BondStyle {
     simd::Vd<W> nx, ny, nmx, nmy, dist, la, vrx, vry, vrn, wa, wb;
     simd::Vm<W> pos, posm;  // dist > 0, and the mid-step distance lm > 0
   };
-  template <int W, bool General>
-  static Plane<W> plane(const Block2D& B, const int* ia, const int* ib, double hd) {
+  // (Always inlined: returned through memory, its thirteen vectors cost a store and a load each.)
+  template <int W, bool Ext, bool General>
+  [[gnu::always_inline]] static Plane<W> plane(const Block2D& B, const int* ia, const int* ib, double hd) {
     using namespace simd;
     using D = Vd<W>;
     Plane<W> g;
     D dx = gather<W>(B.x, ib) - gather<W>(B.x, ia), dy = gather<W>(B.y, ib) - gather<W>(B.y, ia);
-    if (B.wrap)
+    if (Ext && B.wrap)
       for (int l = 0; l < W; ++l) {
         dx[l] = B.dom->min_image(0, dx[l]);
         dy[l] = B.dom->min_image(1, dy[l]);
@@ -349,8 +350,9 @@ class BondParallel : public BondStyle {
   // (dt != 0), particles apart (dist, lm > 0), a bond with a stored normal that turned by less than
   // 120 degrees. There the rare alternatives are not computed; when a lane is not common, nothing
   // has been stored yet and the general form (every alternative, selected lane by lane) redoes the
-  // group: the same bits either way.
-  template <int W, bool Tally, bool Cracks, bool General = false>
+  // group: the same bits either way. Ext: the minimum image or the rate effect may be on (B.wrap,
+  // B.rate_c); without them their code is compiled out.
+  template <int W, bool Tally, bool Cracks, bool Ext, bool General = false>
   static int lanes_2d(const Block2D& B, size_t k, double dt) {
     using namespace simd;
     using D = Vd<W>;
@@ -362,7 +364,7 @@ class BondParallel : public BondStyle {
     const int* ia = B.ia + k;
     const int* ib = B.ib + k;
     const M upd = mask<W>(dt != 0);
-    const Plane<W> g = plane<W, General>(B, ia, ib, 0.5 * dt);
+    const Plane<W> g = plane<W, Ext, General>(B, ia, ib, 0.5 * dt);
     const D nx = g.nx, ny = g.ny;
     const D A = F(AREA), I = F(INER);
     const Springs<D> kk = springs<D>(F(KN), F(KS), A, I);
@@ -390,7 +392,7 @@ class BondParallel : public BondStyle {
     D fs0 = n0x * Fsy0 - n0y * Fsx0;
     if constexpr (General) fs0 = sel<W>(turn, fs0, Fsx0 * tx + Fsy0 * ty);
     else if (dt == 0 || bits<W>(g.pos & g.posm & turn & ((n0x != 0.0) | (n0y != 0.0))) != kAll<W>) [[unlikely]]
-      return lanes_2d<W, Tally, Cracks, true>(B, k, dt);
+      return lanes_2d<W, Tally, Cracks, Ext, true>(B, k, dt);
     const D dun = dt * g.vrn;
     const D inc_t = dt * (g.vrx * tx + g.vry * ty) - dun * (g.nmx * tx + g.nmy * ty);
     const D fs = spring(fs0, kk.ksa, inc_t);
@@ -403,7 +405,7 @@ class BondParallel : public BondStyle {
     // set-up evaluation, which keeps the stored force).
     D fs_abs = simd::abs<W>(fs);
     if constexpr (General) fs_abs = sel<W>(upd, fs_abs, simd::sqrt<W>(Fsx0 * Fsx0 + Fsy0 * Fsy0));
-    const D gain = B.rate_c > 0 && dt != 0 ? rate_gain<W>(g.vrn, F(LEN), B.rate_c, B.rate_ref) : broadcast<W>(1.0);
+    const D gain = Ext && B.rate_c > 0 && dt != 0 ? rate_gain<W>(g.vrn, F(LEN), B.rate_c, B.rate_ref) : broadcast<W>(1.0);
     const auto t = strength<false>(Fn, simd::abs<W>(Mz), fs_abs, D{}, Section<D>{A, I, D{}, F(RAD)}, F(SIGC),
                                    F(TAUC), gain, B.beta, B.tan_phi);
     const M skip = open | gone;
@@ -450,13 +452,13 @@ class BondParallel : public BondStyle {
   // loads, stores and the scatter, which a 256-bit insert only makes dearer. AVX-512 keeps eight
   // (faster on Zen 5). Any W gives the same bits.
   static constexpr int kBondLanes = simd::kLanes == 4 ? 2 : simd::kLanes;
-  template <bool Tally, bool Cracks>
+  template <bool Tally, bool Cracks, bool Ext>
   static double block_2d(const Block2D& B, size_t lo, size_t hi, double dt, int& nfail) {
     constexpr int W = kBondLanes;
     int nf = 0;
     size_t k = lo;
-    for (; k + W <= hi; k += W) nf += lanes_2d<W, Tally, Cracks>(B, k, dt);
-    for (; k < hi; ++k) nf += lanes_2d<1, Tally, Cracks>(B, k, dt);
+    for (; k + W <= hi; k += W) nf += lanes_2d<W, Tally, Cracks, Ext>(B, k, dt);
+    for (; k < hi; ++k) nf += lanes_2d<1, Tally, Cracks, Ext>(B, k, dt);
     nfail = nf;
     // The stored energy is kept per bond and summed in bond order (the same bits for any W).
     double stored = 0;
@@ -486,11 +488,15 @@ class BondParallel : public BondStyle {
       for (size_t k = 0; k < nb && !has_open_; ++k) has_open_ = B.st(k)[APERT] > 0;
       open_scanned_ = nb;
     }
-    const bool cracks = has_open_, tally = sim.energy.tally;
+    using Block = double (*)(const Block2D&, size_t, size_t, double, int&);
+    static constexpr Block kBlocks[8] = {
+        &block_2d<false, false, false>, &block_2d<false, false, true>, &block_2d<false, true, false>,
+        &block_2d<false, true, true>,   &block_2d<true, false, false>,  &block_2d<true, false, true>,
+        &block_2d<true, true, false>,   &block_2d<true, true, true>};
+    const Block block = kBlocks[4 * sim.energy.tally + 2 * has_open_ + (blk.wrap || rate_c_ > 0)];
     par::chunk_reduce<2>(chunks, B.chunk_bounds(), scratch_, [&](size_t lo, size_t hi, double* sm) {
       int nf = 0;
-      sm[0] += tally ? (cracks ? block_2d<true, true>(blk, lo, hi, dt, nf) : block_2d<true, false>(blk, lo, hi, dt, nf))
-                     : (cracks ? block_2d<false, true>(blk, lo, hi, dt, nf) : block_2d<false, false>(blk, lo, hi, dt, nf));
+      sm[0] += block(blk, lo, hi, dt, nf);
       sm[1] += nf;  // (block_2d scattered the forces itself)
     }, [&](int c) { B.add_cross(p, 2, c); }, sums);
     if (sums[1] > 0)  // the failed bonds' released energy, then their loads are cleared
