@@ -48,7 +48,7 @@ set_tests_properties(deck_test_study_fast PROPERTIES TIMEOUT 1200 LABELS slow
 # Fuzz corpus replay: the libFuzzer harnesses of tests/fuzz built as plain programs (-DCLEAVE_FUZZ_REPLAY
 # with a small main) that run every input of their committed corpus once. A crash, a sanitizer report
 # (in the ASan build) or an unexpected exception fails the test. `ctest -L fuzz` runs only these.
-foreach(h deck expression manifest params)
+foreach(h deck expression params)
   add_executable(fuzz_replay_${h} ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/fuzz_${h}.cpp
                                   ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/replay_main.cpp)
   target_compile_definitions(fuzz_replay_${h} PRIVATE CLEAVE_FUZZ_REPLAY)

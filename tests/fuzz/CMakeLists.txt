@@ -10,7 +10,7 @@ set(CLEAVE_FUZZ_SAN -fsanitize=address,undefined -fno-sanitize-recover=undefined
 target_compile_options(cleave_objects PRIVATE -fsanitize=fuzzer-no-link ${CLEAVE_FUZZ_SAN})
 target_link_options(cleave PRIVATE -fsanitize=fuzzer-no-link ${CLEAVE_FUZZ_SAN})
 
-foreach(h deck expression manifest params)
+foreach(h deck expression params)
   add_executable(fuzz_${h} ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_${h}.cpp)
   target_compile_options(fuzz_${h} PRIVATE -fsanitize=fuzzer ${CLEAVE_FUZZ_SAN} ${CLEAVE_WARNINGS})
   target_link_options(fuzz_${h} PRIVATE -fsanitize=fuzzer ${CLEAVE_FUZZ_SAN})

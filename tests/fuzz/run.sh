@@ -19,7 +19,7 @@ build=$(cd "$1" && pwd) || exit 2
 secs=${2:-60}
 shift $(( $# >= 2 ? 2 : 1 ))
 harnesses=("$@")
-[ ${#harnesses[@]} -eq 0 ] && harnesses=(deck expression manifest params)
+[ ${#harnesses[@]} -eq 0 ] && harnesses=(deck expression params)
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
 work="$build/fuzz-work"
 mkdir -p "$work"

@@ -1,6 +1,6 @@
 tests:
-  - name: a
+  - id: a
     kind: ucs
     specimen: {width: 50mm, height: 100mm}
-    flaw: {dip_angle_deg: 45, length: 150mm, width: 1mm}
+    flaw: {angle_deg: 45, length: 150mm, width: 1mm}
     curve: a.csv

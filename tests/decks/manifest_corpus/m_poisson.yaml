@@ -1,6 +1,5 @@
 tests:
-  - name: a
+  - id: a
     kind: ucs
     specimen: {width: 50mm, height: 100mm}
-    flaw: yes
-    curve: a.csv
+    results: {poisson_ratio: 0.7}

@@ -1,3 +1,3 @@
 tests:
-  - name: a
+  - id: a
     kind: triaxial

@@ -1,5 +1,5 @@
 tests:
-  - name: a
+  - id: a
     kind: ucs
     specimen: {width: 50parsec, height: 1}
     results: {E_GPa: 5}

@@ -1,5 +1,6 @@
 tests:
-  - name: a
+  - id: a
     kind: ucs
     specimen: {width: 50mm, height: 100mm}
-    results: {poisson_ratio: 0.7}
+    curve: a.csv
+    curve: b.csv

@@ -1,11 +1,11 @@
 tests:
-  - name: a
+  - id: a
     kind: ucs
     specimen: {width: 50mm, height: 100mm}
-    loading_rate: 2e-5/s
+    loading: {strain_rate_per_s: 2e-5/s}
     curve: a.csv
-  - name: b
+  - id: b
     kind: ucs
     specimen: {width: 50mm, height: 100mm}
-    loading_rate: 0.1mm/min
+    loading: {platen_speed_m_s: 0.1mm/min}
     curve: b.csv

@@ -1,6 +1,6 @@
-tests:
-  - name: a
+tests: &t
+  - id: a
     kind: ucs
     specimen: {width: 50mm, height: 100mm}
-    curve: a.csv
-    curve: b.csv
+    vars: *t
+    results: {E_GPa: 5}

@@ -1,5 +1,5 @@
 tests:
-  - name: a
+  - id: a
     kind: ucs
     specimen: {width: .nan, height: .inf}
     results: {E_GPa: .nan}

@@ -1,11 +1,11 @@
 tests:
-- name: a
+- id: a
   kind: ucs
   specimen:
     width: 5cm
     height: 10cm
   flaw:
-    dip_angle_deg: 90
+    angle_deg: 90
     length: 1.5cm
     width: 1mm
   results:

@@ -5,7 +5,7 @@ tests:
     specimen: {width_mm: 50, height_mm: 100}
     flaw: none
     loading: {strain_rate_per_s: 1.0e-5}
-    curve: ucs_intact.csv
+    curve: c_curve.csv
     results:
       peak_strength_MPa: {value: 80.43, std: 2.0}
       E_GPa: {value: 5.02, std: 0.3}

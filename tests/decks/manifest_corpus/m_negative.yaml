@@ -1,5 +1,5 @@
 tests:
-  - name: a
+  - id: a
     kind: ucs
     specimen: {width: -50mm, height: 100mm}
     results: {E_GPa: 5}

@@ -1,4 +1,4 @@
 tests:
-  - name: a
+  - id: a
 ---
 tests: []

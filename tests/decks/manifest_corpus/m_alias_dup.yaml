@@ -1,0 +1,3 @@
+tests:
+  - &t {id: a, kind: brazilian, specimen: {diameter: 50mm}, results: {tensile_strength_MPa: 4}}
+  - *t

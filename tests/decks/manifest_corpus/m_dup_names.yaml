@@ -1,0 +1,3 @@
+tests:
+  - {id: a, kind: brazilian, specimen: {diameter: 50mm}, results: {tensile_strength_MPa: 4}}
+  - {id: a, kind: brazilian, specimen: {diameter: 50mm}, results: {tensile_strength_MPa: 4}}

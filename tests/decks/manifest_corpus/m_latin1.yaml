@@ -1,0 +1,3 @@
+material: grès rouge
+tests:
+  - id: a

@@ -1,0 +1,2 @@
+tests:
+	- id: a

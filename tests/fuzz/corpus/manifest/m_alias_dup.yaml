@@ -1,3 +1,0 @@
-tests:
-  - &t {name: a, kind: brazilian, specimen: {diameter: 50mm}, results: {tensile_strength_MPa: 4}}
-  - *t

@@ -1,3 +1,0 @@
-tests:
-  - {name: a, kind: brazilian, specimen: {diameter: 50mm}, results: {tensile_strength_MPa: 4}}
-  - {name: a, kind: brazilian, specimen: {diameter: 50mm}, results: {tensile_strength_MPa: 4}}

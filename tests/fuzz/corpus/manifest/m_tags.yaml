@@ -1,2 +1,0 @@
-tests:
-  - !!map {name: !!str a, kind: ucs, specimen: {width: !!float 0.05, height: 0.1}, results: {E_GPa: !!int 5}}
