@@ -258,8 +258,8 @@ class BondParallel : public BondStyle {
     s[MBX] = Mb.x; s[MBY] = Mb.y; s[MBZ] = Mb.z;
     set_normal(s, n, 3);
     const double gain = rate_c_ > 0 && dt != 0 ? rate_gain(vn, s[LEN], rate_c_, rate_ref_) : 1.0;
-    const auto t = strength<true>(Fn, norm(Mb), norm(Fs), std::abs(Mt), Section<double>{s[AREA], s[INER], s[POLAR], s[RAD]},
-                                  s[SIGC], s[TAUC], gain, beta_, tan_phi_);
+    const Section<double> sec{s[AREA], s[INER], s[POLAR], s[RAD]};
+    const auto t = strength<true>(Fn, norm(Mb), norm(Fs), std::abs(Mt), sec, s[SIGC], s[TAUC], gain, beta_, tan_phi_);
     e = slot_energy(s, 3);
     if (t.ten || t.shr) {
       fail = static_cast<char>(t.ten ? CrackMode::Tensile : CrackMode::Shear);
@@ -294,7 +294,7 @@ class BondParallel : public BondStyle {
     const int* xslot;
     double* xbuf;
     const Domain* dom;
-    bool wrap;               // x or y periodic: separations by minimum image
+    bool wrap;                // x or y periodic: separations by minimum image
     double beta, tan_phi;
     double rate_c, rate_ref;  // the rate effect, when rate_c > 0
   };
@@ -405,7 +405,8 @@ class BondParallel : public BondStyle {
     // set-up evaluation, which keeps the stored force).
     D fs_abs = simd::abs<W>(fs);
     if constexpr (General) fs_abs = sel<W>(upd, fs_abs, simd::sqrt<W>(Fsx0 * Fsx0 + Fsy0 * Fsy0));
-    const D gain = Ext && B.rate_c > 0 && dt != 0 ? rate_gain<W>(g.vrn, F(LEN), B.rate_c, B.rate_ref) : broadcast<W>(1.0);
+    const bool rate = Ext && B.rate_c > 0 && dt != 0;
+    const D gain = rate ? rate_gain<W>(g.vrn, F(LEN), B.rate_c, B.rate_ref) : broadcast<W>(1.0);
     const auto t = strength<false>(Fn, simd::abs<W>(Mz), fs_abs, D{}, Section<D>{A, I, D{}, F(RAD)}, F(SIGC),
                                    F(TAUC), gain, B.beta, B.tan_phi);
     const M skip = open | gone;
