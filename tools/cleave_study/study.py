@@ -21,6 +21,10 @@ A **measurement manifest** lists lab tests::
         results: {tensile_strength_MPa: {value: 4.75, std: 0.3}}
 
 A **study file** ties it to a model (templates, parameter set, free parameters, effects on).
+
+Both are YAML read through a SafeLoader that keeps the node of every key and value: each problem of a
+study file, a manifest, a parameter set or a curve is a StudyError ``file:line: message`` (then the line
+as read and a caret under a wrong value), duplicate and unknown keys included (docs/study.md, Errors).
 """
 from __future__ import annotations
 
@@ -433,8 +437,9 @@ class LabTest:
             for k in ("note", "text"):
                 if ld.given(k):
                     self.loading_text = self.loading_text or ld.text(k, f"{w} loading {k}")
-        vs = m.optional_map("vars", f"{w} vars", None, "a map of deck variables such as {rmin: 0.6mm}")
-        self.vars = {k: _Map(doc, vs, f"{w} vars", None).value(k, f"{w} vars {k}") for k in vs}  # extra -var
+        vs = m.map("vars", f"{w} vars", None, "a map of deck variables such as {rmin: 0.6mm}") \
+            if m.given("vars") else None
+        self.vars = {k: vs.value(k, f"{w} vars {k}") for k in vs.d} if vs else {}  # extra -var of its runs
         self.note = m.text("note", f"{w} note") if m.given("note") else ""
         # curve
         self.curve = self.curve_file = None
@@ -752,8 +757,9 @@ class Study:
             self.templates[kind] = self._path(t) if t else os.path.join(TEMPLATES, f"{kind}.in")
             if t and not os.path.isfile(self.templates[kind]):
                 tm.fail(f"model templates {kind}: template '{t}' not found", kind)
-        vs = m.optional_map("vars", "model vars", None, "a map of deck variables such as {rmin: 0.6mm}")
-        self.fixed_vars = {k: _Map(doc, vs, "model vars", None).value(k, f"model vars {k}") for k in vs}
+        vs = m.map("vars", "model vars", None, "a map of deck variables such as {rmin: 0.6mm}") \
+            if m.given("vars") else None
+        self.fixed_vars = {k: vs.value(k, f"model vars {k}") for k in vs.d} if vs else {}
         self.geometry_scale = m.positive("geometry_scale", "model geometry_scale") \
             if m.given("geometry_scale") else 1.0
         self.min_flaw_width = m.positive("min_flaw_width", "model.min_flaw_width", "length") \
