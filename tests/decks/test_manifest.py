@@ -203,6 +203,10 @@ def test_refuses_binary_and_deep_nesting(here):
     assert error_of(b"tests:\n  - na\0me: a\n") == "m.yaml:2: NUL byte in the measurement manifest (is it a binary file?)"
     assert error_of(b"material: gr\xe8s\n") == \
         "m.yaml:1: byte 0xe8 is not UTF-8 (the measurement manifest must be UTF-8 text)"
+    assert error_of("tests:\n  - id: a\n    kind: \x07ucs\n") == \
+        "m.yaml:3: not valid YAML: character #x0007: special characters are not allowed"
+    assert error_of("tests:\n  - !!set id: a\n") == "m.yaml:2: keys must be names, not a map"
+    assert error_of("tests:\n  - id: !!int\n") == "m.yaml:2: '' cannot be read as int (string index out of range)"
     assert error_of("tests: " + "[" * 100) == "m.yaml:1: nested more than 64 levels deep"
     assert error_of("tests:\n" + "".join("  " * i + "- \n" for i in range(1, 80))).endswith(
         ": nested more than 64 levels deep")
@@ -308,7 +312,7 @@ CORPUS_OUTCOME = {
     "c_extra_cols.csv": None, "c_latin1.csv": 3, "c_missing_col.csv": 1, "c_one_row.csv": 1, "c_short_row.csv": 3,
     "c_unnamed_col.csv": 1,
     "m_alias_dup.yaml": 3, "m_anchor.yaml": None, "m_bad_date.yaml": 4, "m_bad_kind.yaml": 3, "m_bad_tag.yaml": 4,
-    "m_bad_unit.yaml": 4, "m_bad_yaml.yaml": 2, "m_block_style.yaml": None, "m_complex_key.yaml": 2,
+    "m_bad_unit.yaml": 4, "m_bad_yaml.yaml": 2, "m_control_char.yaml": 3, "m_block_style.yaml": None, "m_complex_key.yaml": 2,
     "m_deep.yaml": 1, "m_dup_key.yaml": 6, "m_dup_names.yaml": 3, "m_empty.yaml": 1, "m_flaw_big.yaml": 5,
     "m_flaw_scalar.yaml": 5, "m_good.yaml": None, "m_latin1.yaml": 1, "m_list.yaml": 1, "m_multidoc.yaml": 3,
     "m_nan.yaml": 4, "m_negative.yaml": 4, "m_no_tests.yaml": 1, "m_nul.yaml": 4, "m_poisson.yaml": 5,

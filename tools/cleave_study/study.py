@@ -31,6 +31,7 @@ from __future__ import annotations
 import difflib
 import math
 import os
+import re
 
 import numpy as np
 import yaml
@@ -153,8 +154,16 @@ class _Loader(yaml.SafeLoader):
     def construct_object(self, node, deep=False):
         try:
             return super().construct_object(node, deep)
-        except (ValueError, TypeError, AttributeError, OverflowError) as e:  # `!!int abc`, `2026-13-01`
+        except (ValueError, TypeError, AttributeError, OverflowError, IndexError, KeyError) as e:  # `!!int x`
             raise _Fail(node.start_mark, f"'{node.value}' cannot be read as {node.tag.rsplit(':', 1)[-1]} ({e})")
+
+    def _key(self, node):
+        key = self.construct_object(node)
+        try:
+            hash(key)
+        except TypeError:  # `!!set name:`
+            raise _Fail(node.start_mark, f"keys must be names, not {_kind(key)}") from None
+        return key
 
     def _entry(self, parent, index, node):
         return node, self.alias_marks.get((id(parent), index if isinstance(index, int) else id(index)),
@@ -171,7 +180,7 @@ class _Loader(yaml.SafeLoader):
                 continue
             if not isinstance(k, yaml.ScalarNode):
                 raise _Fail(k.start_mark, f"keys must be names, not {'a list' if isinstance(k, yaml.SequenceNode) else 'a map'}")
-            key = self.construct_object(k)
+            key = self._key(k)
             if key in first:
                 raise _Fail(k.start_mark, f"key '{k.value}' given twice (first on line {first[key]})")
             first[key] = k.start_mark.line + 1
@@ -180,7 +189,7 @@ class _Loader(yaml.SafeLoader):
         for k, v in node.value:
             if not isinstance(k, yaml.ScalarNode):
                 raise _Fail(k.start_mark, "keys must be names, not a list or a map")
-            key = self.construct_object(k)
+            key = self._key(k)
             data[key] = self.construct_object(v)
             entries[key] = (k, self._entry(node, k, v))
         self.doc.where[id(data)] = (data, node, entries)
@@ -198,6 +207,7 @@ _Loader.add_constructor("tag:yaml.org,2002:map", _Loader._map)
 _Loader.add_constructor("tag:yaml.org,2002:seq", _Loader._seq)
 
 _SELF = object()
+_LINE_BREAK = re.compile("\r\n|[\r\n\x85\u2028\u2029]")
 
 
 def _kind(v, text=None):
@@ -221,9 +231,10 @@ class _Doc:
             return
         self.name = _shown(path)
         text = _read_text(path, what, opened_at)
-        self.lines = [ln.rstrip("\r") for ln in text.split("\n")]
-        loader = _Loader(text, self)
+        self.lines = _LINE_BREAK.split(text)  # the lines as YAML counts them
+        loader = None
         try:
+            loader = _Loader(text, self)  # (the reader checks the characters here)
             self.root = loader.get_single_data()
         except _Fail as e:
             self._fail(e.mark, e.message)
@@ -238,7 +249,8 @@ class _Doc:
         except yaml.YAMLError as e:
             self._fail(None, f"not valid YAML: {e}")
         finally:
-            loader.dispose()
+            if loader is not None:
+                loader.dispose()
 
     def _fail(self, mark, message, length=1):
         if self.name is None:

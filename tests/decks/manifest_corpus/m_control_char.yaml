@@ -1,0 +1,3 @@
+tests:
+  - id: a
+    kind: ucs
