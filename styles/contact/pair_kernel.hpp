@@ -1,6 +1,8 @@
 // The laws of one contact pair, written once for W pairs at a time (core/simd.hpp: a lane's
 // arithmetic is the scalar IEEE arithmetic, so W = 1 and W = simd::kLanes give the same bits; the
 // loop in contact/pair_loop.hpp runs simd::kLanes pairs at a time where it can and the rest at W = 1).
+// The functions a pair's force law calls are forced inline ([[gnu::always_inline]]): left to itself
+// GCC keeps pair_forces and branch out of line, and the lanes' terms then go through memory.
 //
 // Conventions (the neighbour list is a half list oriented tag[i] < tag[j], history by tag pair):
 //   n      = (xj - xi) / |xj - xi|, overlap delta = ri + rj - |xj - xi|
@@ -82,7 +84,7 @@ struct PairArrays {
 // The branch vector from i to j of W pairs (rows ii, partners jj), by minimum image. A loop that runs
 // more than one lane has no periodic x or y (min_image is then the plain difference).
 template <bool D2, int W>
-inline Vec3<W> branch(const PairArrays& A, const int* ii, const int* jj) {
+[[gnu::always_inline]] inline Vec3<W> branch(const PairArrays& A, const int* ii, const int* jj) {
   using simd::gather;
   Vec3<W> b{gather<W>(A.X, jj) - gather<W>(A.X, ii), gather<W>(A.Y, jj) - gather<W>(A.Y, ii),
             simd::broadcast<W>(0.0)};
@@ -113,7 +115,7 @@ struct Geometry {
   V<W> delta, inv_rsum;
 };
 template <bool D2, int W>
-inline Geometry<W> geometry(const Vec3<W>& b, V<W> rsum) {
+[[gnu::always_inline]] inline Geometry<W> geometry(const Vec3<W>& b, V<W> rsum) {
   // One division for 1/d and 1/(ri + rj) (the loop is bound by the divider; both depend on
   // positions only, so a restarted run's set-up finds the very same values).
   const V<W> d = simd::sqrt<W>(norm2<D2, W>(b)), rinv = 1.0 / (d * rsum);
@@ -130,7 +132,7 @@ inline V<W> spring_energy(V<W> s2, V<W> k) {
 // The 2D shear spring: fs <- fs - ks ut dt, capped at |fs| <= fmax (Coulomb). Returns the bits of the
 // lanes that slipped; their slip energy goes to e.
 template <int W>
-inline int shear_2d(V<W>& fs, V<W> ut, V<W> ks, V<W> fmax, double dt, V<W>& e) {
+[[gnu::always_inline]] inline int shear_2d(V<W>& fs, V<W> ut, V<W> ks, V<W> fmax, double dt, V<W>& e) {
   const V<W> f0 = fs;
   fs -= ks * ut * dt;
   const M<W> slip = fs * fs > fmax * fmax;
@@ -149,8 +151,8 @@ inline int shear_2d(V<W>& fs, V<W> ut, V<W> ks, V<W> fmax, double dt, V<W>& e) {
 // update, s <- s - k u dt, capped at |s| <= smax. Returns the bits of the lanes that reached the cap;
 // their slip energy (the work beyond the cap) goes to e.
 template <bool ROTATE, int W>
-inline int rotate_and_cap(Vec3<W>& s, const Vec3<W>& n, const Vec3<W>& u, V<W> k, V<W> smax, double dt, bool update,
-                          bool setup_rotates, V<W>& e) {
+[[gnu::always_inline]] inline int rotate_and_cap(Vec3<W>& s, const Vec3<W>& n, const Vec3<W>& u, V<W> k, V<W> smax,
+                                                 double dt, bool update, bool setup_rotates, V<W>& e) {
   using namespace simd;
   if constexpr (ROTATE) {
     const V<W> s2 = dot<W>(s, s), sn = dot<W>(s, n);
@@ -196,8 +198,8 @@ struct PairTerms {
 // dashpot (its force of the last step in the history); ROLL: rolling resistance. The history is
 // updated; the forces and energies go to t.
 template <bool D2, bool FD, bool ROLL, int W, class Kernel>
-inline void pair_forces(const Kernel& law, const PairArrays& A, const int* lv, int c0, bool update, bool tally,
-                        double dt, PairTerms<D2, W>& t) {
+[[gnu::always_inline]] inline void pair_forces(const Kernel& law, const PairArrays& A, const int* lv, int c0,
+                                               bool update, bool tally, double dt, PairTerms<D2, W>& t) {
   using namespace simd;
   // History: [Fs(3)] [+ previous dashpot force (1)] [+ rolling moment (3)].
   constexpr int roll_at = FD ? 4 : 3;

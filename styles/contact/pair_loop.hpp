@@ -14,6 +14,8 @@
 //                (core/scatter.hpp);
 // then the block's energies are summed in block order, and the cross slots added after all chunks.
 // The same bits for any lane count and any thread count.
+// The passes are forced inline into the block, with the kernel (contact/pair_kernel.hpp): one loop body
+// per pass, the block's sums and the lanes' terms in registers.
 #pragma once
 #include <cmath>
 
@@ -96,7 +98,7 @@ struct PairLoop {
   // branch; only a group where a pair starts or stops touching (or is coincident) takes test_pair
   // lane by lane, in order.
   template <int W>
-  void touch_lanes(BlockState<D2>& b, int q) const {
+  [[gnu::always_inline]] void touch_lanes(BlockState<D2>& b, int q) const {
     const int* ii = A.prow + q;
     const int* jj = A.nbr + q;
     const Vec3<W> br = branch<D2, W>(A, ii, jj);
@@ -119,7 +121,7 @@ struct PairLoop {
   // One flat pass over the block's pairs (the row of each from NeighborList::pair_rows), W at a time
   // across row ends, the rest one at a time. The live pairs come out in row order.
   template <int W>
-  void touch_pass(BlockState<D2>& b, int q0, int q1) const {
+  [[gnu::always_inline]] void touch_pass(BlockState<D2>& b, int q0, int q1) const {
     int q = q0;
     for (; q + W <= q1; q += W) touch_lanes<W>(b, q);
     for (; q < q1; ++q) touch_lanes<1>(b, q);
@@ -131,7 +133,7 @@ struct PairLoop {
   // back, changed only at a row change. Rows with no live pair are skipped (adding +0.0 to them
   // would change nothing: a force summed from +0.0 by zero_forces is never -0.0).
   template <int W>
-  void apply(BlockState<D2>& b, int c, int l, const PairTerms<D2, W>& t) const {
+  [[gnu::always_inline]] void apply(BlockState<D2>& b, int c, int l, const PairTerms<D2, W>& t) const {
     constexpr int NC = BlockState<D2>::NC, dim = D2 ? 2 : 3;
     const int q = b.lv[c];
     const size_t r = static_cast<size_t>(A.prow[q]);
@@ -162,7 +164,7 @@ struct PairLoop {
 
   // Pass 2 and the flush of the live pairs c .. nlive, W at a time; returns where it stopped.
   template <int W>
-  int force_pass(const Kernel& law, BlockState<D2>& b, int c) const {
+  [[gnu::always_inline]] int force_pass(const Kernel& law, BlockState<D2>& b, int c) const {
     PairTerms<D2, W> t;
     for (; c + W <= b.nlive; c += W) {
       pair_forces<D2, FD, ROLL, W>(law, A, b.lv, c, update, tally, dt, t);
