@@ -82,7 +82,10 @@ class StudyError(ValueError):
 
 def _shown(path):
     """A file as its errors name it: relative to the working directory when it is below it."""
-    rel = os.path.relpath(path)
+    try:
+        rel = os.path.relpath(path)
+    except (ValueError, OSError):  # another drive, no working directory
+        return path
     return path if rel == os.pardir or rel.startswith(os.pardir + os.sep) else rel
 
 
@@ -757,8 +760,7 @@ class Study:
         pdoc = _Doc(cand, "parameter set", (doc, m.d, "params"))
         pd = pdoc.root
         if not isinstance(pd, dict) or not isinstance(pd.get("params"), dict):
-            pdoc.fail("no `params:` map", pd if isinstance(pd, dict) and "params" in pd else None,
-                      "params" if isinstance(pd, dict) and "params" in pd else _SELF)
+            pdoc.fail("no `params:` map", *((pd, "params") if isinstance(pd, dict) and "params" in pd else ()))
         self.params_doc = pd
         self.file_params = flatten(pd["params"])
         self.templates = {}
@@ -776,9 +778,9 @@ class Study:
             if m.given("geometry_scale") else 1.0
         self.min_flaw_width = m.positive("min_flaw_width", "model.min_flaw_width", "length") \
             if m.given("min_flaw_width") else None
-        lo = _Map(doc, m.optional_map("loading", "model loading", ("reference_strain_rate", "platen_speed"),
-                                      "a map such as {reference_strain_rate: 1.0e-5, platen_speed: 0.1}"),
-                  "model loading", None)
+        lo = m.map("loading", "model loading", ("reference_strain_rate", "platen_speed"),
+                   "a map such as {reference_strain_rate: 1.0e-5, platen_speed: 0.1}") \
+            if m.given("loading") else _Map(doc, {}, "model loading", None)
         self.reference_rate = lo.positive("reference_strain_rate", "model.loading.reference_strain_rate") \
             if lo.given("reference_strain_rate") else None
         self.reference_speed = lo.positive("platen_speed", "model.loading.platen_speed", "velocity") \
