@@ -58,7 +58,9 @@ def main(argv=None):
             res = workflow.calibrate(sess, [e.strip() for e in a.with_.split(",") if e.strip()])
         rep = report.write(sess, res, sess.outdir)
     except (StudyError, EffectError, RunError, ValueError, RuntimeError, OSError) as e:
-        print(f"cleave {a.cmd}: error: {e}", file=sys.stderr)
+        # As a deck error: `ERROR: <file>:<line>: ...` when the fault is in a file the study reads.
+        where = "" if getattr(e, "file", None) else f"cleave {a.cmd}: "
+        print(f"ERROR: {where}{e}", file=sys.stderr)
         return 1
     print(f"cleave {a.cmd}: error {rep['error']:.4g}", end="")
     if a.cmd == "diagnose":
