@@ -70,7 +70,8 @@ if(CLEAVE_NATIVE)
   add_test(NAME native_bits COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/native/test_native_bits.py
     $<TARGET_FILE:cleave> ${PROJECT_BINARY_DIR}/portable -DCMAKE_CXX_COMPILER=${CMAKE_CXX_COMPILER}
     -DCMAKE_CXX_COMPILER_LAUNCHER=${CMAKE_CXX_COMPILER_LAUNCHER} -DCLEAVE_OPENMP=${CLEAVE_OPENMP})
-  set_tests_properties(native_bits PROPERTIES LABELS slow TIMEOUT 1800)
+  set_tests_properties(native_bits PROPERTIES LABELS slow TIMEOUT 1800
+    ENVIRONMENT "PYTHONPATH=${CMAKE_CURRENT_SOURCE_DIR}/decks:${PROJECT_SOURCE_DIR}/tools")
 endif()
 
 # The paths every user takes, run short: under the sanitizers in build-asan (tests/sanitize).

@@ -16,8 +16,7 @@ import tempfile
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 SOURCE = os.path.normpath(os.path.join(HERE, "..", ".."))
-sys.path.insert(0, os.path.join(SOURCE, "tests", "decks"))
-import test_threads  # noqa: E402  (its DECKS and run())
+import test_threads  # noqa: E402  (its DECKS and run(); PYTHONPATH=tests/decks, set by ctest)
 
 
 def build_portable(build_dir, cmake_args):
