@@ -129,9 +129,9 @@ struct PairLoop {
 
   // The row flush and the scatter of live pair c (lane l of t). The row's sum goes to its particle
   // when the pair is in another row, without a branch: a loop or test on the row change mispredicts
-  // for about every other pair (rows hold one or two live pairs), so every pair stores the row's sum
-  // back, changed only at a row change. Rows with no live pair are skipped (adding +0.0 to them
-  // would change nothing: a force summed from +0.0 by zero_forces is never -0.0).
+  // for about every other pair (rows hold one or two live pairs), so every pair adds to the row's
+  // force its sum at a row change and +0.0 otherwise. Adding +0.0 changes no force (a force summed
+  // from +0.0 by zero_forces is never -0.0), so rows with no live pair are skipped.
   template <int W>
   [[gnu::always_inline]] void apply(BlockState<D2>& b, int c, int l, const PairTerms<D2, W>& t) const {
     constexpr int NC = BlockState<D2>::NC, dim = D2 ? 2 : 3;
@@ -139,9 +139,7 @@ struct PairLoop {
     const size_t r = static_cast<size_t>(A.prow[q]);
     const bool chg = r != b.row;
     for (int k = 0; k < NC; ++k) {
-      double* F = T.F[k];
-      const double s = F[b.row] + b.own[k];
-      F[b.row] = simd::pick(chg, s, F[b.row]);
+      T.F[k][b.row] += simd::pick(chg, b.own[k], 0.0);
       b.own[k] = simd::pick(chg, 0.0, b.own[k]);
     }
     b.row = r;
