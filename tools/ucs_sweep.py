@@ -117,6 +117,8 @@ def main():
     deck = os.path.join(ROOT, "examples", "ucs_flaw", "in.ucs")
     out = os.path.abspath(a.o)
     os.makedirs(out, exist_ok=True)
+    # Each specimen runs in its own folder: a relative --cleave is taken from here.
+    cleave = os.path.abspath(a.cleave) if os.sep in a.cleave else a.cleave
     extra = [x for nv in a.var for x in ("-var", nv[0], nv[1])]
     angles = a.angles.split(",")
     t0 = time.time()
@@ -127,7 +129,7 @@ def main():
         # the intact specimen is the strongest (session 9's full sweep: 139,200 steps intact, 128,800
         # at 90 degrees, 108,400 at 0). The table keeps the order of --angles.
         order = sorted(angles, key=expected_cost, reverse=True)
-        futs = [ex.submit(run_one, a.cleave, deck, ang, a.res, a.seed, out, extra, a.reuse, a.threads)
+        futs = [ex.submit(run_one, cleave, deck, ang, a.res, a.seed, out, extra, a.reuse, a.threads)
                 for ang in order]
         for n, f in enumerate(cf.as_completed(futs), 1):
             ang, d, dt = f.result()

@@ -8,6 +8,7 @@ set(CLEAVE_USER_PATHS
   "test_study_template_short[ucs.in]"
   "test_study_template_short[brazilian.in]"
   "test_compare_tiny_study"
+  "test_ucs_sweep_with_a_relative_binary"
   "test_help")
 foreach(case ${CLEAVE_USER_PATHS})
   string(REGEX REPLACE "[][.]+" "_" n "${case}")

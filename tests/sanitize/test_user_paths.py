@@ -41,9 +41,9 @@ def run(cleave, tmp_path):
         opts = [o for o in env.get(var, "").split(":") if o and not o.startswith("log_path=")]
         env[var] = ":".join(opts + [f"log_path={reports / name}"])
 
-    def go(args, cwd=None, timeout=1200):
-        r = subprocess.run([cleave] + args, cwd=cwd or tmp_path, capture_output=True, text=True, env=env,
-                           timeout=timeout)
+    def go(args, cwd=None, timeout=1200, program=None):
+        r = subprocess.run((program or [cleave]) + args, cwd=cwd or tmp_path, capture_output=True, text=True,
+                           env=env, timeout=timeout)
         found = sorted(glob.glob(str(reports / "*")))
         text = "".join(open(f, errors="replace").read()[-3000:] for f in found)
         assert not found, f"sanitizer report(s) from {' '.join(args)}:\n{text}"
@@ -166,6 +166,16 @@ def test_compare_tiny_study(run, tmp_path):
     rep = yaml.safe_load((tmp_path / "report" / "report.yaml").read_text())
     assert isinstance(rep["error"], float) and rep["error"] > 0
     assert os.path.getsize(tmp_path / "report" / "report.md") > 0
+
+
+def test_ucs_sweep_with_a_relative_binary(run, cleave, tmp_path):
+    """tools/ucs_sweep.py as its README runs it, `--cleave` given relative to the working directory (each
+    specimen runs in its own folder), cut short: one specimen, 2500 loading steps (three thermo rows)."""
+    rel = os.path.relpath(cleave, tmp_path)
+    run(["--res", "quick", "--angles", "intact", "-j", "1", "-o", "sweep", "--cleave", rel,
+         "--var", "max_steps", "2500"], program=["/usr/bin/python3", os.path.join(ROOT, "tools", "ucs_sweep.py")])
+    rows = (tmp_path / "sweep" / "results.csv").read_text().splitlines()
+    assert rows[0].startswith("dip_angle_deg,") and rows[1].startswith("intact,"), rows
 
 
 def test_help(run):
