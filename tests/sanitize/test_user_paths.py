@@ -67,14 +67,15 @@ EXAMPLES = {
 
 # A continuation deck for each, as a user writes one: the parameters, then the restart file in place of
 # the box, packing and bonds; the styles and fixes declared again with the IDs they had.
-CONTINUE = {
-    "ucs": """variable     params index red_sandstone_calibrated_quick.yaml
+RESTORE = """variable     params index red_sandstone_calibrated_quick.yaml
 read_params  ${params}
 read_restart end.restart
 contact_style linear emod ${contact_emod} kratio ${contact_kratio} friction ${friction}
 bond_style   parallel emod ${pb_emod} kratio ${pb_kratio} tensile ${pb_tensile} ${pb_tensile_sd} &
              shear ${pb_shear} ${pb_shear_sd} lambda ${pb_lambda} beta ${pb_beta} seed 7
-fix          top all wall_move plane y 50mm hi velocity 0 -${platen_speed} 0
+"""
+CONTINUE = {
+    "ucs": RESTORE + """fix          top all wall_move plane y 50mm hi velocity 0 -${platen_speed} 0
 fix          bot all wall_move plane y -50mm lo velocity 0 ${platen_speed} 0
 fix          nve all nve/sphere damp/local ${damping}
 variable     stress equal (f_top[2]-f_bot[2])/2/(0.05*1.0)
@@ -87,13 +88,7 @@ dump         cracks all local 100 cont_cracks.dump cracks
 run          ${steps}
 write_restart cont.restart
 """,
-    "brazilian": """variable     params index red_sandstone_calibrated_quick.yaml
-read_params  ${params}
-read_restart end.restart
-contact_style linear emod ${contact_emod} kratio ${contact_kratio} friction ${friction}
-bond_style   parallel emod ${pb_emod} kratio ${pb_kratio} tensile ${pb_tensile} ${pb_tensile_sd} &
-             shear ${pb_shear} ${pb_shear_sd} lambda ${pb_lambda} beta ${pb_beta} seed 7
-fix          top all wall_move plane y 0 hi velocity 0 -${platen_speed} 0
+    "brazilian": RESTORE + """fix          top all wall_move plane y 0 hi velocity 0 -${platen_speed} 0
 fix          bot all wall_move plane y 0 lo velocity 0 ${platen_speed} 0
 fix          nve all nve/sphere damp/local ${damping}
 variable     force equal (f_top[2]-f_bot[2])/2
