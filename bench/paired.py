@@ -9,7 +9,7 @@ the ratio B/A within a round is what this script reports (median and range over 
 loop time and LAMMPS-style sections of each run. The two runs share the L3 cache and memory
 bandwidth, so the absolute times are those of a loaded machine, the same for both.
 
-On the 2-core Zen 3 VM of sessions 8-10, whose speed drifted by up to 40 % within minutes, runs of one
+On a shared 2-core VM, whose speed drifted by up to 40 % within minutes, runs of one
 binary after the other (even interleaved in rounds) could not resolve a 10 % change; paired rounds did.
 """
 import argparse

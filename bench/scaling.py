@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""Time per particle-step against system size (issue 6: constant within 15 % from 2,000 to 200,000
+"""Time per particle-step against system size (target: constant within 15 % from 2,000 to 200,000
 disks in 2D and from 10,000 to 1,000,000 spheres in 3D).
 
     /usr/bin/python3 bench/scaling.py [--cleave build/cleave] [--steps 200] [--threads 1] [--only 2d|3d]

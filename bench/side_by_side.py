@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""Side-by-side throughput: cleave vs Debian DEM peers on ONE packing (issue 6).
+"""Side-by-side throughput: cleave vs Debian DEM peers on ONE packing.
 
   /usr/bin/python3 bench/side_by_side.py [--steps N] [--bonded-steps N] [--repeat 3]
         [--peers lammps,liggghts,yade,esys] [--cleave PATH] [--no-install]

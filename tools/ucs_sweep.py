@@ -103,8 +103,8 @@ def main():
     ap.add_argument("-j", type=int, default=2, help="specimens run at once")
     ap.add_argument("--threads", type=int, default=1,
                     help="threads per specimen (results are the same bits for any count; on the 2-core "
-                         "Zen 3 VM `-j 2` (two specimens, one thread each) beat `-j 1 --threads 2` by "
-                         "0-20 %% in session 10, as two threads reach only 1.7-1.9x one)")
+                         "Zen 3 VM `-j 2` (two specimens, one thread each) beats `-j 1 --threads 2` by "
+                         "0-20 %%, as two threads reach only 1.7-1.9x one)")
     ap.add_argument("-o", default="sweep")
     ap.add_argument("--cleave", default=os.environ.get("CLEAVE_BINARY", os.path.join(ROOT, "build", "cleave")))
     ap.add_argument("--angles", default=",".join(ANGLES))
@@ -126,8 +126,8 @@ def main():
     with cf.ThreadPoolExecutor(max_workers=a.j) as ex:
         # Longest first, so that with -j 2 no long specimen runs alone at the end: a run stops at 60 %
         # post-peak, and its steps grow with its strength, which grows (roughly) with the flaw angle;
-        # the intact specimen is the strongest (session 9's full sweep: 139,200 steps intact, 128,800
-        # at 90 degrees, 108,400 at 0). The table keeps the order of --angles.
+        # the intact specimen is the strongest (the full-resolution sweep: 139,200 steps intact,
+        # 128,800 at 90 degrees, 108,400 at 0). The table keeps the order of --angles.
         order = sorted(angles, key=expected_cost, reverse=True)
         futs = [ex.submit(run_one, cleave, deck, ang, a.res, a.seed, out, extra, a.reuse, a.threads)
                 for ang in order]

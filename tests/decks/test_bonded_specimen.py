@@ -1,4 +1,4 @@
-"""A small bonded specimen compressed to failure (issue: parallel-bond model).
+"""A small bonded specimen compressed to failure (the parallel-bond model).
 
 Checks, on a 2D specimen of about 600 parallel-bonded disks loaded by two platens past its peak:
   * energy balance: boundary work = stored strain + kinetic + dissipated + released, within 1 % of the

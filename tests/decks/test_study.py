@@ -1,5 +1,5 @@
 """Tests of tools/cleave_study (`cleave compare | diagnose | calibrate`), ending with the tests on data with a
-hidden effect (issue 5).
+hidden effect.
 
 Usage: PYTHONPATH=tools /usr/bin/python3 -m pytest -q tests/decks/test_study.py --cleave build/cleave
            [-m fast] [-k NAME] [--jobs N]

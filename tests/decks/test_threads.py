@@ -1,4 +1,4 @@
-"""Same deck, any thread count -> the same bits (issue 8; core/parallel.hpp).
+"""Same deck, any thread count -> the same bits (core/parallel.hpp).
 
 Usage: PYTHONPATH=tools /usr/bin/python3 -m pytest -q tests/decks/test_threads.py --cleave build/cleave
 
