@@ -17,25 +17,29 @@ namespace {
 
 // `seen` holds every name this file defines (nested names included), so that a key given twice — which
 // yaml-cpp accepts, keeping one of the two — is an error rather than a silent choice.
-void define_leaves(Simulation& sim, const Command& c, const YAML::Node& node, const std::string& prefix,
-                   std::set<std::string>& seen, int& defined, int& kept) {
+// Errors name the deck line (the read_params command) and, in parentheses, the file's own line.
+void define_leaves(Simulation& sim, const Command& c, const std::string& file, const YAML::Node& node,
+                   const std::string& prefix, std::set<std::string>& seen, int& defined, int& kept) {
   for (const auto& kv : node) {
     // yaml-cpp's iterator yields a temporary pair of nodes: copy them (a Node is a handle), never bind
     // a reference into the temporary.
     const YAML::Node key_node = kv.first;
     const YAML::Node v = kv.second;
+    auto fail = [&](const std::string& msg) {
+      c.fail_at(0, fmt::format("{} ({}:{})", msg, file, key_node.Mark().line + 1));
+    };
     if (!key_node.IsScalar())
-      c.fail_at(0, fmt::format("parameter names must be words; {} has a {} as a key", prefix.empty() ? "`params:`" :
-                               "'" + prefix + "'", key_node.IsSequence() ? "list" : "map"));
+      fail(fmt::format("parameter names must be words; {} has a {} as a key",
+                       prefix.empty() ? "`params:`" : "'" + prefix + "'", key_node.IsSequence() ? "list" : "map"));
     std::string key = key_node.Scalar();
     std::string name = prefix.empty() ? key : prefix + "_" + key;
-    if (!seen.insert(name).second) c.fail_at(0, fmt::format("parameter '{}' is given twice", name));
+    if (!seen.insert(name).second) fail(fmt::format("parameter '{}' is given twice", name));
     if (v.IsMap()) {
-      define_leaves(sim, c, v, name, seen, defined, kept);
+      define_leaves(sim, c, file, v, name, seen, defined, kept);
       continue;
     }
-    if (v.IsNull() || !v.IsDefined()) c.fail_at(0, fmt::format("parameter '{}' has no value", name));
-    if (!v.IsScalar()) c.fail_at(0, fmt::format("parameter '{}' must be a number or a word, not a list", name));
+    if (v.IsNull() || !v.IsDefined()) fail(fmt::format("parameter '{}' has no value", name));
+    if (!v.IsScalar()) fail(fmt::format("parameter '{}' must be a number or a word, not a list", name));
     auto& vars = sim.input->variables();
     if (vars.exists(name)) {
       ++kept;
@@ -69,7 +73,7 @@ void cmd_read_params(Simulation& sim, const Command& c) {
     c.fail_at(0, fmt::format("'{}' has no `params:` map", file));
   int defined = 0, kept = 0;
   std::set<std::string> seen;
-  define_leaves(sim, c, root["params"], "", seen, defined, kept);
+  define_leaves(sim, c, file, root["params"], "", seen, defined, kept);
   sim.message(fmt::format("read_params {}: {} parameters defined, {} already set (kept)", file, defined, kept));
 }
 

@@ -83,7 +83,7 @@ TEST(ReadParams, BrokenFilesAreRefusedAtTheDeckLine) {
       {"bad_nested_collision.yaml", "parameter 'pb_emod' is given twice"},
       {"bad_unit_suffix.yaml", "35MPam"},
       {"bad_unit_kind.yaml", "0.2MPa"},
-      {"bad_duplicate_key.yaml", "parameter 'density' is given twice"},
+      {"bad_duplicate_key.yaml", "parameter 'density' is given twice (" + (kCorpus / "bad_duplicate_key.yaml").string() + ":15)"},
       {"bad_deep_nesting.yaml", "undefined variable 'gap'"},
       {"bad_deep_flow.yaml", "undefined variable 'gap'"},
       {"bad_list_key.yaml", "parameter names must be words"},
