@@ -137,7 +137,9 @@ TEMPLATE_VARS = {"params_file": os.path.join(ROOT, "potentials", "red_sandstone.
 @pytest.mark.parametrize("template", ["ucs.in", "brazilian.in"])
 def test_study_template_short(run, tmp_path, template):
     run(["-in", os.path.join(TEMPLATES, template), "-log", str(tmp_path / "log.cleave")] + deck_vars(TEMPLATE_VARS))
-    assert "Loop time" in (tmp_path / "log.cleave").read_text() or (tmp_path / "log.cleave").stat().st_size > 0
+    log = (tmp_path / "log.cleave").read_text()
+    assert re.search(r"Created [1-9][0-9]* bonds", log), log[-1500:]
+    assert log.count("Loop time") >= 2, "the relaxation and the loading run both ran"
 
 
 def test_compare_tiny_study(run, tmp_path):
